@@ -1,0 +1,1 @@
+//! UaavPlant FMU (glue pending)

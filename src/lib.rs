@@ -1,0 +1,6 @@
+//! Physics (and, later, control) of the unmanned aerial-aquatic vehicle of
+//! Cao et al., "Trajectory-Following Control of an Unmanned Aerial-Aquatic
+//! Vehicle under Complex Coupling Interferences", J. Mar. Sci. Eng. 2024,
+//! 12(1), 60. Equation numbers "(eq N)" are the paper's.
+
+pub mod physics;
