@@ -1,0 +1,31 @@
+"""Shared fixtures of the fmpy suite: where the built FMUs are."""
+
+import os
+import pathlib
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+
+
+def target_dir() -> pathlib.Path:
+    target = os.environ.get("CARGO_TARGET_DIR")
+    if not target:
+        return ROOT / "target"
+    path = pathlib.Path(target)
+    return path if path.is_absolute() else ROOT / path
+
+
+FMU_DIR = target_dir() / "fmu"
+
+
+def fmu_path(identifier: str) -> pathlib.Path:
+    path = FMU_DIR / f"{identifier}.fmu"
+    if not path.exists():
+        pytest.fail(f"{path} is missing: run `cargo run --release -p fmu-build` first")
+    return path
+
+
+@pytest.fixture(scope="session")
+def plant_fmu() -> pathlib.Path:
+    return fmu_path("UaavPlant")

@@ -1,0 +1,130 @@
+"""UaavPlant through fmpy: the FMU as an FMI tool sees it."""
+
+import hashlib
+import subprocess
+import zipfile
+
+import numpy as np
+import pytest
+from fmpy import read_model_description, simulate_fmu
+
+from conftest import ROOT
+from fmu_checks import exported_symbols, fmpy_problems, fmutool_check, xsd_check
+
+STATE = ["eta.x", "eta.y", "eta.z", "eta.phi", "eta.theta", "eta.psi",
+         "nu.u", "nu.v", "nu.w", "nu.p", "nu.q", "nu.r"]
+TAU = ["tau.X", "tau.Y", "tau.Z", "tau.K", "tau.M", "tau.N"]
+DIST = ["disturbance." + c for c in "XYZKMN"]
+UNITS = {"eta.x": "m", "eta.z": "m", "eta.theta": "rad", "nu.u": "m/s", "nu.q": "rad/s",
+         "tau.X": "N", "tau.M": "N.m", "disturbance.X": "N", "disturbance.M": "N.m", "height": "m"}
+
+
+def test_validate_fmu_reports_no_problem(plant_fmu):
+    assert fmpy_problems(plant_fmu) == []
+
+
+def test_model_description_passes_the_fmi2_xsd(plant_fmu):
+    result = xsd_check(plant_fmu)
+    assert result.returncode == 0, result.stderr
+
+
+def test_fmutool_check_passes(plant_fmu):
+    result = fmutool_check(plant_fmu)
+    output = result.stdout + result.stderr
+    assert result.returncode == 0, output
+    assert "ERROR" not in output.upper().replace("LOGSTATUSERROR", ""), output
+
+
+def test_archive_layout(plant_fmu):
+    names = zipfile.ZipFile(plant_fmu).namelist()
+    for required in ["modelDescription.xml", "binaries/linux64/UaavPlant.so", "documentation/index.html"]:
+        assert required in names
+
+
+def test_shared_library_exports_only_fmi2_functions(plant_fmu):
+    symbols = exported_symbols(plant_fmu, "UaavPlant")
+    assert symbols, "no exported symbol"
+    assert [s for s in symbols if not s.startswith("fmi2")] == []
+    for f in ["fmi2Instantiate", "fmi2DoStep", "fmi2SerializeFMUstate", "fmi2DeSerializeFMUstate"]:
+        assert f in symbols
+
+
+def test_interface_contract(plant_fmu):
+    md = read_model_description(str(plant_fmu))
+    assert md.fmiVersion == "2.0"
+    assert md.coSimulation.modelIdentifier == "UaavPlant"
+    cs = md.coSimulation
+    assert cs.canHandleVariableCommunicationStepSize
+    assert cs.canGetAndSetFMUstate and cs.canSerializeFMUstate
+    de = md.defaultExperiment
+    assert (float(de.startTime), float(de.stopTime), float(de.stepSize)) == (0.0, 2.5, 1e-3)
+    by_name = {v.name: v for v in md.modelVariables}
+    assert md.modelVariables[0].name == "time"
+    for name in STATE + DIST + ["height", "immersion", "waveElevation", "phase"]:
+        assert by_name[name].causality == "output", name
+    assert by_name["phase"].type == "Integer"
+    for name in TAU:
+        assert by_name[name].causality == "input", name
+        assert by_name[name].type == "Real"
+    for name, unit in UNITS.items():
+        assert by_name[name].unit == unit, name
+    for v in md.modelVariables:
+        if v.causality == "parameter":
+            assert v.description, f"{v.name} has no description"
+            if v.type == "Real":
+                assert v.unit, f"{v.name} has no unit"
+    # The plant's outputs are states: no direct feedthrough from tau.
+    for out in md.outputs:
+        assert out.dependencies == [], out.variable.name
+
+
+def _sim(plant_fmu, stop, inputs=None, start_values=None, interval=1e-3):
+    return simulate_fmu(str(plant_fmu), stop_time=stop, output_interval=interval,
+                        input=inputs, start_values=start_values or {},
+                        output=STATE + ["height", "immersion", "phase"] + DIST)
+
+
+def _const_input(stop, **tau):
+    names = ["time"] + list(tau)
+    dtype = [(n, np.float64) for n in names]
+    return np.array([(0.0, *tau.values()), (stop, *tau.values())], dtype=dtype)
+
+
+def test_zero_thrust_stays_finite_for_10_s(plant_fmu):
+    res = _sim(plant_fmu, 10.0, interval=1e-2)
+    for name in STATE:
+        assert np.all(np.isfinite(res[name])), name
+    # A vehicle left alone in water stays near where it was (no blow-up).
+    assert np.max(np.abs(res["eta.x"])) < 50 and np.max(np.abs(res["eta.z"])) < 50
+
+
+def test_constant_thrust_goes_through_the_three_phases(plant_fmu):
+    stop = 4.0
+    res = _sim(plant_fmu, stop, inputs=_const_input(stop, **{"tau.X": 800.0}))
+    phase = res["phase"]
+    assert phase[0] == 1
+    changes = [int(p) for i, p in enumerate(phase) if i == 0 or p != phase[i - 1]]
+    assert changes == [1, 2, 3], changes
+    lam = res["immersion"]
+    assert lam[0] == 1.0 and lam[-1] == 0.0
+    assert np.all(np.abs(np.diff(lam)) < 0.05), "immersion jumps"
+
+
+def test_synthetic_disturbance_is_reported(plant_fmu):
+    res = _sim(plant_fmu, 0.5)
+    t = res["time"]
+    expected_x = 5 * np.sin(2 * np.pi * t) + 2.5 * np.cos(np.pi * t)
+    # Outputs at a communication point belong to the state at that time.
+    assert np.max(np.abs(res["disturbance.X"] - expected_x)) < 1e-9
+
+
+def test_invalid_parameter_is_refused(plant_fmu):
+    with pytest.raises(Exception):
+        _sim(plant_fmu, 0.1, start_values={"vehicle.mass": -1.0})
+
+
+def test_fmu_build_is_byte_identical_when_nothing_changed(plant_fmu):
+    before = hashlib.sha256(plant_fmu.read_bytes()).hexdigest()
+    subprocess.run(["cargo", "run", "--release", "--locked", "-q", "-p", "fmu-build"], cwd=ROOT, check=True)
+    after = hashlib.sha256(plant_fmu.read_bytes()).hexdigest()
+    assert before == after
