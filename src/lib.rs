@@ -4,3 +4,4 @@
 //! 12(1), 60. Equation numbers "(eq N)" are the paper's.
 
 pub mod physics;
+pub mod control;

@@ -1,4 +1,27 @@
 //! Plant physics: the 6-DOF rigid body crossing the air-water interface, and
 //! its disturbance loads (SPEC section 3).
+//!
+//! - [`kinematics`]: J(η) of eq 1, 2 (order Rz·Rx·Ry).
+//! - [`rigid_body`]: M_RB, C_RB of eq 4, 5; the Kirchhoff `m2c` form.
+//! - [`geometry`]: hull slices and wing strips, exact wetted fractions.
+//! - [`hydro`]: added mass, damping, wing lift/drag, restoring g(η).
+//! - [`params`]: [`PlantParams`] and its validation.
+//! - [`integrator`]: Dormand-Prince 5(4), allocation-free.
+//! - [`plant`]: [`Plant`], the right-hand side and the step.
+//! - [`disturbance`]: synthetic (eq 30), wind (eq 6), waves (eq 7-11).
 
 pub mod disturbance;
+pub mod geometry;
+pub mod hydro;
+pub mod integrator;
+pub mod kinematics;
+pub mod params;
+pub mod plant;
+pub mod rigid_body;
+
+pub use integrator::{PhysicsError, StepReport};
+pub use params::{
+    EnvironmentParams, InitialState, Numerics, ParamError, PlantParams, SyntheticParams,
+    VehicleParams,
+};
+pub use plant::{Evaluation, Phase, Plant, State};

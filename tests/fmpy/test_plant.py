@@ -32,7 +32,9 @@ def test_fmutool_check_passes(plant_fmu):
     result = fmutool_check(plant_fmu)
     output = result.stdout + result.stderr
     assert result.returncode == 0, output
-    assert "ERROR" not in output.upper().replace("LOGSTATUSERROR", ""), output
+    levels = {line.split("|", 1)[0].strip() for line in output.splitlines() if "|" in line}
+    assert levels <= {"INFO"}, output
+    assert "compliant with FMI-2.0" in output and "No semantic error" in output, output
 
 
 def test_archive_layout(plant_fmu):

@@ -7,20 +7,31 @@ use serde::{de::DeserializeOwned, Serialize};
 /// FMI 2.0 causality of a variable (FMI 2.0 section 2.2.7).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Causality {
+    /// Set by the environment before or during initialization (and at
+    /// communication points when tunable).
     Parameter,
+    /// Computed from parameters during initialization.
     CalculatedParameter,
+    /// Set by the environment at communication points.
     Input,
+    /// Computed by the model, read by the environment.
     Output,
+    /// Internal, visible for inspection only.
     Local,
 }
 
 /// FMI 2.0 variability of a variable.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Variability {
+    /// Never changes.
     Constant,
+    /// Fixed after initialization.
     Fixed,
+    /// Constant between communication points; may change at one.
     Tunable,
+    /// Changes only at communication points (every non-Real output/input).
     Discrete,
+    /// Changes continuously in time (Real only).
     Continuous,
 }
 
@@ -28,37 +39,75 @@ pub enum Variability {
 /// attribute is omitted (FMI default for the causality/variability pair).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Initial {
+    /// Initialized with the start value.
     Exact,
+    /// The start value is a guess for an iteration in initialization.
     Approx,
+    /// Computed during initialization; no start value is declared.
     Calculated,
 }
 
 /// Type, constraints and accessors of a variable. The start value written to
 /// modelDescription.xml is the getter applied to `M::default()`, so the XML
 /// can never disagree with the model's defaults.
+///
+/// `set` is `None` for variables the environment never sets (outputs,
+/// calculated parameters, locals, constants); a settable variable (parameter,
+/// input) needs `Some`. The layer checks the FMI rules, finiteness and
+/// `min`/`max` before it calls `set`, so a setter only stores the value.
 pub enum Value<M> {
+    /// `<Real>`: an `f64`.
     Real {
+        /// Name of a unit of [`ModelInfo::units`].
         unit: Option<&'static str>,
+        /// Name of one of that unit's display units.
         display_unit: Option<&'static str>,
+        /// Smallest allowed value (inclusive); checked on set.
         min: Option<f64>,
+        /// Largest allowed value (inclusive); checked on set.
         max: Option<f64>,
+        /// Reads the value.
         get: fn(&M) -> f64,
+        /// Stores a checked value.
         set: Option<fn(&mut M, f64)>,
     },
+    /// `<Integer>`: an `i32`.
     Integer {
+        /// Smallest allowed value (inclusive); checked on set.
         min: Option<i32>,
+        /// Largest allowed value (inclusive); checked on set.
         max: Option<i32>,
+        /// Reads the value.
         get: fn(&M) -> i32,
+        /// Stores a checked value.
         set: Option<fn(&mut M, i32)>,
     },
+    /// `<Boolean>`.
     Boolean {
+        /// Reads the value.
         get: fn(&M) -> bool,
+        /// Stores a value.
         set: Option<fn(&mut M, bool)>,
     },
+    /// `<String>`: UTF-8 without NUL characters.
     String {
+        /// Reads the value.
         get: fn(&M) -> &str,
+        /// Stores a value (the layer refuses NULL and non-UTF-8 input).
         set: Option<fn(&mut M, &str)>,
     },
+}
+
+impl<M> Value<M> {
+    /// The FMI type name: `Real`, `Integer`, `Boolean` or `String`.
+    pub fn type_name(&self) -> &'static str {
+        match self {
+            Value::Real { .. } => "Real",
+            Value::Integer { .. } => "Integer",
+            Value::Boolean { .. } => "Boolean",
+            Value::String { .. } => "String",
+        }
+    }
 }
 
 /// One model variable. Its value reference is its position in
@@ -67,10 +116,16 @@ pub enum Value<M> {
 pub struct Variable<M> {
     /// FMI structured name, e.g. `vehicle.mass`, `eta.x`.
     pub name: &'static str,
+    /// One-line description (the XML `description`; may be empty).
     pub description: &'static str,
+    /// FMI causality.
     pub causality: Causality,
+    /// FMI variability.
     pub variability: Variability,
+    /// Explicit `initial`; `None` takes FMI's default for the
+    /// causality/variability pair (see [`Variable::effective_initial`]).
     pub initial: Option<Initial>,
+    /// Type, constraints and accessors.
     pub value: Value<M>,
     /// For outputs: names of the inputs this output depends on
     /// algebraically (direct feedthrough). Empty: depends on none.
@@ -80,6 +135,7 @@ pub struct Variable<M> {
 /// A unit of `<UnitDefinitions>`: SI base-unit exponents and display units.
 #[derive(Debug, Clone, Copy)]
 pub struct UnitDefinition {
+    /// The unit's name as variables refer to it, e.g. `m/s`, `N.m`, `1`.
     pub name: &'static str,
     /// Exponents of kg, m, s, A, K, mol, cd, rad.
     pub base: [i32; 8],
@@ -90,24 +146,37 @@ pub struct UnitDefinition {
 /// `<DefaultExperiment>`.
 #[derive(Debug, Clone, Copy)]
 pub struct DefaultExperiment {
+    /// Default start time (s); also the instance's start time until
+    /// fmi2SetupExperiment sets one.
     pub start_time: f64,
+    /// Default stop time (s).
     pub stop_time: f64,
+    /// Default relative tolerance, if the model has a use for one.
     pub tolerance: Option<f64>,
+    /// Default communication step size (s).
     pub step_size: f64,
 }
 
 /// Static description of one FMU.
 pub struct ModelInfo<M: 'static> {
+    /// `modelIdentifier`: the shared library's base name and a C identifier.
     pub model_identifier: &'static str,
+    /// `modelName`.
     pub model_name: &'static str,
+    /// One-paragraph description (XML `description`, documentation heading).
     pub description: &'static str,
+    /// Model version (XML `version`).
     pub version: &'static str,
+    /// Author (XML `author`).
     pub author: &'static str,
+    /// `<DefaultExperiment>`.
     pub default_experiment: DefaultExperiment,
+    /// Every unit the variables use (the layer adds `s` for `time` if it is missing).
     pub units: &'static [UnitDefinition],
     /// `(name, description)` of the model's own log categories; the layer
     /// adds its standard ones (`logStatusError`, `logStatusWarning`, `logEvents`, ...).
     pub log_categories: &'static [(&'static str, &'static str)],
+    /// The variables, in value-reference order (vr = index + 1).
     pub variables: &'static [Variable<M>],
 }
 
@@ -116,15 +185,50 @@ pub struct ModelInfo<M: 'static> {
 pub struct ModelError {
     /// The variable at fault, if one is (its name is logged).
     pub variable: Option<&'static str>,
+    /// What is wrong, for a human.
     pub message: String,
 }
 
 impl ModelError {
+    /// An error not attributed to a variable.
     pub fn new(message: impl Into<String>) -> Self {
-        Self { variable: None, message: message.into() }
+        Self {
+            variable: None,
+            message: message.into(),
+        }
     }
+    /// An error attributed to `variable` (its name is logged first).
     pub fn variable(variable: &'static str, message: impl Into<String>) -> Self {
-        Self { variable: Some(variable), message: message.into() }
+        Self {
+            variable: Some(variable),
+            message: message.into(),
+        }
+    }
+}
+
+impl<M> Variable<M> {
+    /// The `initial` that applies: the declared one, else FMI 2.0's
+    /// default for the causality/variability pair (`None` for inputs,
+    /// which have no `initial` but always a start value).
+    pub fn effective_initial(&self) -> Option<Initial> {
+        if self.initial.is_some() {
+            return self.initial;
+        }
+        match (self.causality, self.variability) {
+            (Causality::Input, _) => None,
+            (_, Variability::Constant) => Some(Initial::Exact),
+            (Causality::Parameter, _) => Some(Initial::Exact),
+            _ => Some(Initial::Calculated),
+        }
+    }
+
+    /// Whether FMI 2.0 requires (and allows) a start value in the XML.
+    pub fn has_start(&self) -> bool {
+        self.causality == Causality::Input
+            || matches!(
+                self.effective_initial(),
+                Some(Initial::Exact | Initial::Approx)
+            )
     }
 }
 
@@ -141,8 +245,13 @@ impl std::error::Error for ModelError {}
 
 /// Logging handle passed to the model; formats nothing unless the category
 /// is enabled by the master.
+///
+/// Check [`Log::enabled`] before formatting, so a step allocates nothing
+/// while logging is off.
 pub trait Log {
+    /// Whether messages of `category` reach the master now.
     fn enabled(&self, category: &str) -> bool;
+    /// Sends `message` (status fmi2OK) if `category` is enabled.
     fn log(&self, category: &str, message: &str);
 }
 
@@ -167,10 +276,18 @@ pub trait Model: Default + Clone + Serialize + DeserializeOwned + Send + 'static
     /// Advance from `t` to exactly `t + h`. Must not allocate.
     fn do_step(&mut self, t: f64, h: f64, log: &dyn Log) -> Result<(), ModelError>;
 
-    /// Recompute outputs that depend algebraically on inputs; called by the
-    /// layer before outputs are read whenever inputs changed since the last
-    /// call (direct feedthrough). Must not allocate.
+    /// Recompute outputs that depend algebraically on inputs (direct
+    /// feedthrough). The layer calls it before the first fmi2GetXxx after
+    /// anything changed: a set, initialize, a step, an FMU state restore or a
+    /// reset. So it may run in InitializationMode before
+    /// [`Model::initialize`] and must then cope with start values. Must not
+    /// allocate.
     fn update_outputs(&mut self, _t: f64) {}
+
+    /// A tunable parameter changed at a communication point and the new
+    /// values passed [`Model::validate`]: rebuild data derived from
+    /// parameters. Must not fail (validation already happened).
+    fn parameters_changed(&mut self) {}
 
     /// Rebuild data skipped by serde (caches) after deserialization.
     fn after_deserialize(&mut self) {}

@@ -1,0 +1,43 @@
+//! Build-script helpers for FMU crates (use fmi2-export as a
+//! build-dependency too).
+
+use std::env;
+use std::fs;
+use std::path::PathBuf;
+
+/// Makes the FMU's `cdylib` export only the `fmi2*` functions.
+///
+/// Call it from the FMU crate's `build.rs`. On ELF targets it writes the
+/// linker version script `{ global: fmi2*; local: *; };` into `OUT_DIR` and
+/// passes it with `cargo:rustc-cdylib-link-arg=-Wl,--version-script=…`; this
+/// also hides `callback_log`, which fmi-sys's fmi2 feature links in. On
+/// macOS it passes an exported-symbols list instead; on Windows nothing is
+/// needed (a cdylib exports only its `#[no_mangle]` functions there).
+pub fn export_only_fmi2_symbols() {
+    let out =
+        PathBuf::from(env::var_os("OUT_DIR").expect("OUT_DIR is set by cargo for build scripts"));
+    let os = env::var("CARGO_CFG_TARGET_OS").unwrap_or_default();
+    match os.as_str() {
+        "macos" | "ios" => {
+            let path = out.join("fmi2-exports.txt");
+            fs::write(&path, "_fmi2*\n").expect("write the exported-symbols list");
+            println!(
+                "cargo:rustc-cdylib-link-arg=-Wl,-exported_symbols_list,{}",
+                path.display()
+            );
+        }
+        "windows" => {}
+        _ => {
+            let path = out.join("fmi2-exports.map");
+            fs::write(
+                &path,
+                "{\n  global: fmi2*;\n  local: callback_log; *;\n};\n",
+            )
+            .expect("write the version script");
+            println!(
+                "cargo:rustc-cdylib-link-arg=-Wl,--version-script={}",
+                path.display()
+            );
+        }
+    }
+}

@@ -1,0 +1,619 @@
+//! One FMU instance and the FMI-generic work of every function, in safe
+//! Rust. The C-ABI layer ([`crate::abi`]) turns pointers into slices and
+//! calls [`Instance::call`], which applies the state table, catches panics
+//! and keeps the worst status.
+
+use std::ffi::{CStr, CString};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+use fmi_sys::fmi2::{
+    fmi2Status, fmi2StatusKind, fmi2StatusKind_fmi2DoStepStatus,
+    fmi2StatusKind_fmi2LastSuccessfulTime, fmi2StatusKind_fmi2Terminated, fmi2Status_fmi2Discard,
+    fmi2Status_fmi2Error, fmi2Status_fmi2Fatal, fmi2Status_fmi2OK, fmi2Status_fmi2Warning,
+};
+
+use crate::declaration;
+use crate::logging::{Callback, Logger};
+use crate::model::{Causality, Initial, Model, Value, Variability, Variable};
+use crate::snapshot::{self, Snapshot, StateBox, BOX_MAGIC};
+use crate::state::{Function, State};
+
+/// `fmi2OK`.
+pub(crate) const OK: fmi2Status = fmi2Status_fmi2OK;
+/// `fmi2Warning`.
+pub(crate) const WARNING: fmi2Status = fmi2Status_fmi2Warning;
+/// `fmi2Discard`.
+pub(crate) const DISCARD: fmi2Status = fmi2Status_fmi2Discard;
+/// `fmi2Error`.
+pub(crate) const ERROR: fmi2Status = fmi2Status_fmi2Error;
+/// `fmi2Fatal`.
+pub(crate) const FATAL: fmi2Status = fmi2Status_fmi2Fatal;
+
+/// Relative tolerance of the communication-point and stop-time checks,
+/// applied to `max(|t|, 1 s)`.
+pub const TIME_RTOL: f64 = 1e-9;
+
+/// The result of the work of one function: a status below fmi2Error, or the
+/// reason of an fmi2Error (logged by [`Instance::call`]).
+pub(crate) type Outcome = Result<fmi2Status, String>;
+
+/// A value arriving through fmi2SetXxx.
+#[derive(Clone, Copy)]
+pub(crate) enum Incoming<'a> {
+    /// fmi2SetReal.
+    Real(f64),
+    /// fmi2SetInteger.
+    Integer(i32),
+    /// fmi2SetBoolean (any non-zero fmi2Boolean is true).
+    Boolean(bool),
+    /// fmi2SetString; `None` for a NULL pointer.
+    String(Option<&'a CStr>),
+}
+
+impl Incoming<'_> {
+    fn type_name(&self) -> &'static str {
+        match self {
+            Incoming::Real(_) => "Real",
+            Incoming::Integer(_) => "Integer",
+            Incoming::Boolean(_) => "Boolean",
+            Incoming::String(_) => "String",
+        }
+    }
+}
+
+/// A slot for a value leaving through fmi2GetXxx.
+pub(crate) enum Outgoing<'a> {
+    /// fmi2GetReal.
+    Real(&'a mut [f64]),
+    /// fmi2GetInteger.
+    Integer(&'a mut [i32]),
+    /// fmi2GetBoolean.
+    Boolean(&'a mut [i32]),
+    /// fmi2GetString: the values go to the instance's string buffer.
+    String,
+}
+
+/// One instance of the model `M`.
+pub struct Instance<M: Model> {
+    pub(crate) log: Logger,
+    pub(crate) state: State,
+    model: M,
+    /// Current communication point.
+    time: f64,
+    start_time: f64,
+    stop_time: Option<f64>,
+    /// Something changed since the last [`Model::update_outputs`].
+    dirty: bool,
+    guid: String,
+    tag: u64,
+    /// Strings returned by the last fmi2GetString, valid until the next call.
+    pub(crate) strings: Vec<CString>,
+}
+
+/// How an instance is created (the checked arguments of fmi2Instantiate).
+pub(crate) struct Setup<'a> {
+    pub callback: Callback,
+    pub instance_name: &'a str,
+    pub guid: &'a str,
+    pub co_simulation: bool,
+    pub logging_on: bool,
+}
+
+fn describe<M>(v: &Variable<M>, vr: u32) -> String {
+    format!("variable `{}` (vr {vr})", v.name)
+}
+
+impl<M: Model> Instance<M> {
+    /// fmi2Instantiate after the pointer checks: checks the FMU type, the
+    /// GUID and the declaration. On failure the reason has been logged.
+    pub(crate) fn new(setup: Setup<'_>) -> Option<Box<Self>> {
+        let info = M::info();
+        let log = Logger::new(
+            setup.callback,
+            setup.instance_name,
+            info.log_categories,
+            setup.logging_on,
+        );
+        let guid = declaration::guid::<M>();
+        let refuse = |why: String| {
+            log.error(format_args!("fmi2Instantiate: {why}"));
+            None
+        };
+        if !setup.co_simulation {
+            return refuse(format!(
+                "{} supports Co-Simulation only (fmuType must be fmi2CoSimulation)",
+                info.model_identifier
+            ));
+        }
+        if setup.guid != guid {
+            return refuse(format!(
+                "GUID {} does not match this FMU's GUID {guid}",
+                setup.guid
+            ));
+        }
+        if let Err(problems) = declaration::check_declaration::<M>() {
+            return refuse(format!(
+                "the model declaration is invalid: {}",
+                problems.join("; ")
+            ));
+        }
+        log.event(format_args!(
+            "fmi2Instantiate: instance `{}` created",
+            setup.instance_name
+        ));
+        let start_time = info.default_experiment.start_time;
+        Some(Box::new(Self {
+            log,
+            state: State::Instantiated,
+            model: M::default(),
+            time: start_time,
+            start_time,
+            stop_time: None,
+            dirty: true,
+            guid,
+            tag: declaration::model_tag::<M>(),
+            strings: Vec::new(),
+        }))
+    }
+
+    /// Runs the work of `function`: state check against the table, the work
+    /// under `catch_unwind`, then the worst status decides the next state
+    /// (fmi2Error → [`State::Error`], fmi2Fatal or a panic → [`State::Fatal`]).
+    pub(crate) fn call(
+        &mut self,
+        function: Function,
+        work: impl FnOnce(&mut Self) -> Outcome,
+    ) -> fmi2Status {
+        let name = function.name();
+        if !function.allowed_in(self.state) {
+            self.log.error(format_args!(
+                "{name}: illegal call sequence in state {}",
+                self.state
+            ));
+            if self.state != State::Fatal {
+                self.state = State::Error;
+            }
+            return ERROR;
+        }
+        let status = match catch_unwind(AssertUnwindSafe(|| work(self))) {
+            Ok(Ok(status)) => status,
+            Ok(Err(reason)) => {
+                self.log.error(format_args!("{name}: {reason}"));
+                ERROR
+            }
+            Err(panic) => {
+                let what = panic_message(panic.as_ref());
+                self.log.fatal(format_args!(
+                    "{name}: the model panicked ({what}); the instance is unusable"
+                ));
+                FATAL
+            }
+        };
+        if status == FATAL {
+            self.state = State::Fatal;
+        } else if status == ERROR {
+            self.state = State::Error;
+        }
+        status
+    }
+
+    /// fmi2SetDebugLogging with the category names already decoded.
+    pub(crate) fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Outcome {
+        let unknown = self.log.set_debug_logging(on, categories);
+        if unknown.is_empty() {
+            return Ok(OK);
+        }
+        self.log.warning(format_args!(
+            "fmi2SetDebugLogging: unknown log categories ignored: {}",
+            unknown.join(", ")
+        ));
+        Ok(WARNING)
+    }
+
+    /// fmi2SetupExperiment.
+    pub(crate) fn setup_experiment(&mut self, start: f64, stop: Option<f64>) -> Outcome {
+        if !start.is_finite() {
+            return Err(format!("startTime {start} is not finite"));
+        }
+        if let Some(stop) = stop {
+            if !(stop.is_finite() && stop >= start) {
+                return Err(format!(
+                    "stopTime {stop} is not finite or before startTime {start}"
+                ));
+            }
+        }
+        self.start_time = start;
+        self.stop_time = stop;
+        self.time = start;
+        Ok(OK)
+    }
+
+    /// fmi2EnterInitializationMode.
+    pub(crate) fn enter_initialization_mode(&mut self) -> Outcome {
+        self.state = State::InitializationMode;
+        self.log.event(format_args!(
+            "entered InitializationMode at t = {}",
+            self.time
+        ));
+        Ok(OK)
+    }
+
+    /// fmi2ExitInitializationMode: validate, initialize, go to StepComplete.
+    pub(crate) fn exit_initialization_mode(&mut self) -> Outcome {
+        self.model.validate().map_err(|e| e.to_string())?;
+        self.model
+            .initialize(self.start_time, &self.log)
+            .map_err(|e| e.to_string())?;
+        self.time = self.start_time;
+        self.dirty = true;
+        self.state = State::StepComplete;
+        self.log.event(format_args!(
+            "initialized; StepComplete at t = {}",
+            self.time
+        ));
+        Ok(OK)
+    }
+
+    /// fmi2Terminate.
+    pub(crate) fn terminate(&mut self) -> Outcome {
+        self.state = State::Terminated;
+        self.log
+            .event(format_args!("terminated at t = {}", self.time));
+        Ok(OK)
+    }
+
+    /// fmi2Reset: back to the state after fmi2Instantiate (logging settings are kept).
+    pub(crate) fn reset(&mut self) -> Outcome {
+        let start = M::info().default_experiment.start_time;
+        self.model = M::default();
+        self.time = start;
+        self.start_time = start;
+        self.stop_time = None;
+        self.dirty = true;
+        self.strings.clear();
+        self.state = State::Instantiated;
+        self.log.event(format_args!("reset to Instantiated"));
+        Ok(OK)
+    }
+
+    /// Whether `v` may be set in the current state (FMI 2.0 section 4.2.4,
+    /// the fmi2SetXxx footnotes of the state table).
+    fn settable(&self, v: &Variable<M>) -> bool {
+        use State::{InitializationMode as Init, Instantiated, StepComplete};
+        if v.variability == Variability::Constant {
+            return false;
+        }
+        let s = self.state;
+        match v.causality {
+            Causality::Output | Causality::CalculatedParameter => false,
+            Causality::Parameter => match v.variability {
+                Variability::Fixed => matches!(s, Instantiated | Init),
+                Variability::Tunable => matches!(s, Instantiated | Init | StepComplete),
+                _ => false,
+            },
+            Causality::Input => matches!(s, Instantiated | Init | StepComplete),
+            Causality::Local => match s {
+                Instantiated => matches!(
+                    v.effective_initial(),
+                    Some(Initial::Exact | Initial::Approx)
+                ),
+                Init => v.effective_initial() == Some(Initial::Exact),
+                _ => false,
+            },
+        }
+    }
+
+    /// Checks one value to set; returns the variable.
+    fn check_set(&self, vr: u32, value: Incoming<'_>) -> Result<&'static Variable<M>, String> {
+        if vr == 0 {
+            return Err("`time` (vr 0) is the independent variable and cannot be set".into());
+        }
+        let v = declaration::variable::<M>(vr)
+            .ok_or_else(|| format!("unknown value reference {vr}"))?;
+        // Formatted only on the error paths: the step path must not allocate.
+        let this = || describe(v, vr);
+        if v.value.type_name() != value.type_name() {
+            return Err(format!(
+                "{} is of type {}, not {}",
+                this(),
+                v.value.type_name(),
+                value.type_name()
+            ));
+        }
+        if !self.settable(v) {
+            return Err(format!(
+                "{} (causality {:?}, variability {:?}) cannot be set in state {}",
+                this(),
+                v.causality,
+                v.variability,
+                self.state
+            ));
+        }
+        let has_setter = match &v.value {
+            Value::Real { set, .. } => set.is_some(),
+            Value::Integer { set, .. } => set.is_some(),
+            Value::Boolean { set, .. } => set.is_some(),
+            Value::String { set, .. } => set.is_some(),
+        };
+        if !has_setter {
+            return Err(format!("{} has no setter", this()));
+        }
+        match (&v.value, value) {
+            (Value::Real { min, max, .. }, Incoming::Real(x)) => {
+                if !x.is_finite() {
+                    return Err(format!(
+                        "{}: {x} is not a finite number; value not applied",
+                        this()
+                    ));
+                }
+                if min.is_some_and(|lo| x < lo) || max.is_some_and(|hi| x > hi) {
+                    return Err(format!(
+                        "{}: {x} is outside [{}, {}]; value not applied",
+                        this(),
+                        bound(*min, "-inf"),
+                        bound(*max, "inf")
+                    ));
+                }
+            }
+            (Value::Integer { min, max, .. }, Incoming::Integer(x))
+                if min.is_some_and(|lo| x < lo) || max.is_some_and(|hi| x > hi) =>
+            {
+                return Err(format!(
+                    "{}: {x} is outside [{}, {}]; value not applied",
+                    this(),
+                    bound(*min, "-inf"),
+                    bound(*max, "inf")
+                ));
+            }
+            (Value::String { .. }, Incoming::String(s)) => match s {
+                None => return Err(format!("{}: the value is a NULL pointer", this())),
+                Some(s) if s.to_str().is_err() => {
+                    return Err(format!("{}: the value is not UTF-8", this()))
+                }
+                Some(_) => {}
+            },
+            _ => {}
+        }
+        Ok(v)
+    }
+
+    /// fmi2SetXxx: checks every value first (nothing is applied if one is
+    /// refused), applies them, and after a tunable parameter changed at a
+    /// communication point validates the model, restoring the old values if
+    /// validation fails.
+    pub(crate) fn set<'v>(
+        &mut self,
+        vrs: &[u32],
+        value: impl Fn(usize) -> Incoming<'v>,
+    ) -> Outcome {
+        let mut retune = false;
+        for (k, &vr) in vrs.iter().enumerate() {
+            let v = self.check_set(vr, value(k))?;
+            retune |= self.state == State::StepComplete && v.causality == Causality::Parameter;
+        }
+        let backup = retune.then(|| self.model.clone());
+        for (k, &vr) in vrs.iter().enumerate() {
+            let Some(v) = declaration::variable::<M>(vr) else {
+                continue;
+            };
+            match (&v.value, value(k)) {
+                (Value::Real { set: Some(set), .. }, Incoming::Real(x)) => set(&mut self.model, x),
+                (Value::Integer { set: Some(set), .. }, Incoming::Integer(x)) => {
+                    set(&mut self.model, x)
+                }
+                (Value::Boolean { set: Some(set), .. }, Incoming::Boolean(x)) => {
+                    set(&mut self.model, x)
+                }
+                (Value::String { set: Some(set), .. }, Incoming::String(Some(s))) => {
+                    set(&mut self.model, s.to_str().unwrap_or_default())
+                }
+                _ => {}
+            }
+        }
+        self.dirty = true;
+        if let Some(backup) = backup {
+            if let Err(e) = self.model.validate() {
+                self.model = backup;
+                return Err(format!("{e}; the previous parameter values are kept"));
+            }
+            self.model.parameters_changed();
+        }
+        Ok(OK)
+    }
+
+    /// fmi2GetXxx: updates direct-feedthrough outputs if anything changed,
+    /// then reads every value (`time` is vr 0).
+    pub(crate) fn get(&mut self, vrs: &[u32], mut out: Outgoing<'_>) -> Outcome {
+        if self.dirty && !vrs.is_empty() {
+            self.model.update_outputs(self.time);
+            self.dirty = false;
+        }
+        if matches!(out, Outgoing::String) {
+            self.strings.clear();
+        }
+        let wanted = match &out {
+            Outgoing::Real(_) => "Real",
+            Outgoing::Integer(_) => "Integer",
+            Outgoing::Boolean(_) => "Boolean",
+            Outgoing::String => "String",
+        };
+        for (k, &vr) in vrs.iter().enumerate() {
+            if vr == 0 {
+                match &mut out {
+                    Outgoing::Real(o) => o[k] = self.time,
+                    _ => return Err(format!("`time` (vr 0) is of type Real, not {wanted}")),
+                }
+                continue;
+            }
+            let v = declaration::variable::<M>(vr)
+                .ok_or_else(|| format!("unknown value reference {vr}"))?;
+            match (&v.value, &mut out) {
+                (Value::Real { get, .. }, Outgoing::Real(o)) => o[k] = get(&self.model),
+                (Value::Integer { get, .. }, Outgoing::Integer(o)) => o[k] = get(&self.model),
+                (Value::Boolean { get, .. }, Outgoing::Boolean(o)) => {
+                    o[k] = i32::from(get(&self.model))
+                }
+                (Value::String { get, .. }, Outgoing::String) => {
+                    let s = CString::new(get(&self.model))
+                        .map_err(|_| format!("{}: the value contains NUL", describe(v, vr)))?;
+                    self.strings.push(s);
+                }
+                _ => {
+                    return Err(format!(
+                        "{} is of type {}, not {wanted}",
+                        describe(v, vr),
+                        v.value.type_name()
+                    ))
+                }
+            }
+        }
+        Ok(OK)
+    }
+
+    /// fmi2DoStep: checks the communication point, step size and stop time,
+    /// then advances the model to exactly `t + h`.
+    pub(crate) fn do_step(&mut self, t: f64, h: f64) -> Outcome {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(format!(
+                "communicationStepSize {h} is not positive and finite"
+            ));
+        }
+        if !t.is_finite() || (t - self.time).abs() > TIME_RTOL * self.time.abs().max(1.0) {
+            return Err(format!(
+                "currentCommunicationPoint {t} is not where the instance stands (t = {})",
+                self.time
+            ));
+        }
+        let end = t + h;
+        if let Some(stop) = self.stop_time {
+            if end > stop + TIME_RTOL * stop.abs().max(1.0) {
+                return Err(format!(
+                    "a step of {h} from {t} would pass the stop time {stop}"
+                ));
+            }
+        }
+        self.model
+            .do_step(t, h, &self.log)
+            .map_err(|e| format!("at t = {t}: {e}"))?;
+        self.time = end;
+        self.dirty = true;
+        Ok(OK)
+    }
+
+    /// fmi2GetStatus (only `fmi2DoStepStatus` is defined: steps are
+    /// synchronous, so it is the status of the last completed step, OK).
+    pub(crate) fn get_status(&self, kind: fmi2StatusKind, value: &mut fmi2Status) -> Outcome {
+        if kind == fmi2StatusKind_fmi2DoStepStatus {
+            *value = OK;
+            return Ok(OK);
+        }
+        Ok(self.undefined_status("fmi2GetStatus", kind))
+    }
+
+    /// fmi2GetRealStatus (`fmi2LastSuccessfulTime`).
+    pub(crate) fn get_real_status(&self, kind: fmi2StatusKind, value: &mut f64) -> Outcome {
+        if kind == fmi2StatusKind_fmi2LastSuccessfulTime {
+            *value = self.time;
+            return Ok(OK);
+        }
+        Ok(self.undefined_status("fmi2GetRealStatus", kind))
+    }
+
+    /// fmi2GetBooleanStatus (`fmi2Terminated`: this FMU never asks to end the run).
+    pub(crate) fn get_boolean_status(&self, kind: fmi2StatusKind, value: &mut i32) -> Outcome {
+        if kind == fmi2StatusKind_fmi2Terminated {
+            *value = 0;
+            return Ok(OK);
+        }
+        Ok(self.undefined_status("fmi2GetBooleanStatus", kind))
+    }
+
+    /// A status kind that is not defined for the function: fmi2Discard.
+    pub(crate) fn undefined_status(&self, function: &str, kind: fmi2StatusKind) -> fmi2Status {
+        self.log.warning(format_args!(
+            "{function}: status kind {kind} is not provided (no asynchronous steps)"
+        ));
+        DISCARD
+    }
+
+    /// fmi2GetFMUstate: a snapshot of everything.
+    pub(crate) fn snapshot(&self) -> StateBox<M> {
+        StateBox {
+            magic: BOX_MAGIC,
+            model_tag: self.tag,
+            snapshot: Snapshot {
+                model: self.model.clone(),
+                time: self.time,
+                start_time: self.start_time,
+                stop_time: self.stop_time,
+                state: self.state,
+            },
+        }
+    }
+
+    /// Whether a [`StateBox`] header belongs to this model.
+    pub(crate) fn owns(&self, magic: u64, tag: u64) -> bool {
+        magic == BOX_MAGIC && tag == self.tag
+    }
+
+    /// fmi2SetFMUstate: continue from `s` (the state machine state included).
+    pub(crate) fn restore(&mut self, s: &Snapshot<M>) -> Outcome {
+        if matches!(
+            s.state,
+            State::StartAndEnd | State::StepInProgress | State::Fatal
+        ) {
+            return Err(format!(
+                "the FMU state was taken in state {}, which cannot be restored",
+                s.state
+            ));
+        }
+        self.model.clone_from(&s.model);
+        self.time = s.time;
+        self.start_time = s.start_time;
+        self.stop_time = s.stop_time;
+        self.state = s.state;
+        self.dirty = true;
+        self.log.event(format_args!(
+            "FMU state restored: {} at t = {}",
+            s.state, s.time
+        ));
+        Ok(OK)
+    }
+
+    /// fmi2SerializeFMUstate / fmi2SerializedFMUstateSize.
+    pub(crate) fn serialize(&self, s: &Snapshot<M>) -> Result<Vec<u8>, String> {
+        snapshot::serialize(s, M::info().model_identifier, &self.guid)
+    }
+
+    /// fmi2DeSerializeFMUstate: checks and decodes a blob, then lets the
+    /// model rebuild what serde skipped.
+    pub(crate) fn deserialize(&self, blob: &[u8]) -> Result<StateBox<M>, String> {
+        let mut snapshot =
+            snapshot::deserialize::<M>(blob, M::info().model_identifier, &self.guid)?;
+        snapshot.model.after_deserialize();
+        Ok(StateBox {
+            magic: BOX_MAGIC,
+            model_tag: self.tag,
+            snapshot,
+        })
+    }
+
+    /// Logs the reason of an unsupported optional function and fails.
+    pub(crate) fn unsupported(&self, what: &str) -> Outcome {
+        Err(format!("not supported by this FMU ({what})"))
+    }
+}
+
+/// A declared bound as text, `open` when there is none.
+fn bound<T: std::fmt::Display>(x: Option<T>, open: &str) -> String {
+    x.map_or_else(|| open.to_string(), |x| x.to_string())
+}
+
+/// The text of a panic payload.
+fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "non-text panic payload".into())
+}

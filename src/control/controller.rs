@@ -1,0 +1,551 @@
+//! The sampled controller: reference, backstepping, observer, command filter
+//! and the roll/yaw regulator put together (SPEC section 4).
+//!
+//! Sampling contract (what an FMU wrapper or a master does):
+//! - [`Controller::output`] computes τ and the other outputs algebraically
+//!   from the state measured at `t` (direct feedthrough) and from the state
+//!   committed at the previous sample. It does not change the controller, so
+//!   calling it again with the same inputs gives the same τ.
+//! - [`Controller::commit`] accepts the sample at `t`: it computes the same
+//!   output and stores it as the control held over the next step, with the
+//!   observer and command-filter states it implies. Call it once per
+//!   communication point (in an FMU: at the start of `fmi2DoStep`).
+//!
+//! The new measurement enters the observer inside `output` (the velocity
+//! increment since the committed sample, with the held τ of that step), so τ
+//! at t_k already uses d̂ from the measurement at t_k. The command filter and
+//! ξ are propagated from the committed sample to `t` with the committed α₁
+//! held. Nothing allocates.
+use nalgebra::{Matrix4, Vector4, Vector6};
+use serde::{Deserialize, Serialize};
+
+use super::backstepping::{
+    alpha1_dot, control_law, lyapunov, tracking_error, virtual_control, wrap_angle,
+};
+use super::filter::{CommandFilterParams, CommandFilterState};
+use super::model::NominalDynamics;
+use super::nominal::NominalModel;
+use super::observer::{measure, EstimateLevel, ObserverOrder, ObserverParams, ObserverState};
+use super::reference::{Reference, ReferenceParams, ReferenceSample};
+use crate::physics::{ParamError, PlantParams, State};
+
+/// How α̇₁ is obtained (FMI parameter `controller.alphaDotMode`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum AlphaDotMode {
+    /// 0: analytic derivative of α₁ along the model (eq 21).
+    #[default]
+    Analytic,
+    /// 1: second-order command filter with compensated tracking error (eq 28).
+    CommandFilter,
+}
+
+impl AlphaDotMode {
+    /// FMI integer code: 0 analytic, 1 command filter.
+    pub fn code(self) -> i32 {
+        match self {
+            AlphaDotMode::Analytic => 0,
+            AlphaDotMode::CommandFilter => 1,
+        }
+    }
+
+    /// Inverse of [`AlphaDotMode::code`]; `None` for an unknown code.
+    pub fn from_code(code: i32) -> Option<Self> {
+        match code {
+            0 => Some(AlphaDotMode::Analytic),
+            1 => Some(AlphaDotMode::CommandFilter),
+            _ => None,
+        }
+    }
+}
+
+/// Backstepping gains k₁, k₂ of eq 17 and 21 (FMI `controller.k1`,
+/// `controller.k2`), 1/s. Paper: k₁ = k₂ = 10.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Gains {
+    /// k₁ of α₁ = f₁⁻¹(−k₁e₁ + ẋ₁d) (eq 17).
+    pub k1: f64,
+    /// k₂ of u (eq 21).
+    pub k2: f64,
+}
+
+impl Default for Gains {
+    fn default() -> Self {
+        Gains { k1: 10.0, k2: 10.0 }
+    }
+}
+
+/// Gains of the roll/yaw PD regulator [`roll_yaw_pd`] (documented extension;
+/// the 4-DOF design of eq 14 assumes φ = ψ = 0). FMI names `rollYaw.kpPhi`, `rollYaw.kdPhi`,
+/// `rollYaw.kpPsi`, `rollYaw.kdPsi`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RollYawParams {
+    /// k_p,φ, N·m/rad.
+    pub kp_phi: f64,
+    /// k_d,φ, N·m·s/rad.
+    pub kd_phi: f64,
+    /// k_p,ψ, N·m/rad.
+    pub kp_psi: f64,
+    /// k_d,ψ, N·m·s/rad.
+    pub kd_psi: f64,
+}
+
+impl Default for RollYawParams {
+    /// Sized on the default vehicle (I_x = 0.25 kg·m², I_z = 16.5 kg·m² dry,
+    /// about 40 kg·m² with added inertia in water): roll ≈ 6 rad/s, ζ ≈ 0.6;
+    /// yaw 3–5 rad/s, ζ 0.4–0.6.
+    fn default() -> Self {
+        RollYawParams {
+            kp_phi: 100.0,
+            kd_phi: 10.0,
+            kp_psi: 400.0,
+            kd_psi: 100.0,
+        }
+    }
+}
+
+/// Roll/yaw PD of [`RollYawParams`] (documented extension):
+///
+/// [K N]ᵀ = −Aᵀ diag(k_p,φ, k_p,ψ) [φ ψ]ᵀ − diag(k_d,φ, k_d,ψ) [p r]ᵀ,
+/// A = [[cθ, sθ], [−sθ/cφ, cθ/cφ]],
+///
+/// where A is the (φ, ψ) × (p, r) block of T(η) in eq 2, so that
+/// [φ̇ ψ̇]ᵀ = A [p r]ᵀ + (terms in q). The transpose maps the angle error into
+/// body axes: at θ = 40° the body roll and yaw rates both move φ and ψ, and
+/// a PD that paired φ with p and ψ with r would fight itself. For constant θ,
+/// ½ωᵀIω + ½eᵀK_p e is a Lyapunov function (its derivative −ωᵀK_dω).
+pub fn roll_yaw_pd(g: &RollYawParams, x: &State) -> (f64, f64) {
+    let (phi, psi) = (wrap_angle(x[3]), wrap_angle(x[5]));
+    let (st, ct) = x[4].sin_cos();
+    let cf = x[3].cos().max(1e-3);
+    let (ep, er) = (g.kp_phi * phi, g.kp_psi * psi);
+    // Aᵀ [ep er] with A = [[cθ, sθ], [−sθ/cφ, cθ/cφ]].
+    let k = -(ct * ep - st / cf * er) - g.kd_phi * x[9];
+    let n = -(st * ep + ct / cf * er) - g.kd_psi * x[11];
+    (k, n)
+}
+
+/// Optional symmetric output limits |τ_i| ≤ max_i (FMI `limits.enabled`,
+/// `limits.X` … `limits.N`). Default off.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct OutputLimits {
+    /// Switch.
+    pub enabled: bool,
+    /// Limits on [X Y Z K M N], N and N·m (used only when enabled).
+    pub max: Vector6<f64>,
+}
+
+impl Default for OutputLimits {
+    fn default() -> Self {
+        OutputLimits {
+            enabled: false,
+            max: Vector6::new(2000.0, 2000.0, 2000.0, 200.0, 2000.0, 200.0),
+        }
+    }
+}
+
+/// FMI names of the six limits.
+const LIMIT_NAMES: [&str; 6] = [
+    "limits.X", "limits.Y", "limits.Z", "limits.K", "limits.M", "limits.N",
+];
+
+/// Every parameter of the controller. `Default` is the paper's controller
+/// (k₁ = k₂ = 10, c = 50, first-order NDO, analytic α̇₁, eq 31 with
+/// θ_d = 0.698 rad) on a nominal model equal to the default plant.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+pub struct ControllerParams {
+    /// k₁, k₂ (`controller.k1`, `controller.k2`).
+    pub gains: Gains,
+    /// α̇₁ mode (`controller.alphaDotMode`).
+    pub alpha_dot: AlphaDotMode,
+    /// Command filter (`filter.omega`, `filter.zeta`), used in command-filter mode.
+    pub filter: CommandFilterParams,
+    /// Disturbance observer (`observer.c`, `observer.order`).
+    pub observer: ObserverParams,
+    /// Roll/yaw PD (`rollYaw.*`).
+    pub roll_yaw: RollYawParams,
+    /// Output limits (`limits.*`).
+    pub limits: OutputLimits,
+    /// Reference (`reference.mode`, `reference.thetaD`).
+    pub reference: ReferenceParams,
+    /// Parameters of the nominal model (the plant's parameter set; its wind,
+    /// waves and synthetic load are ignored: the nominal model is calm
+    /// water). Validated by [`PlantParams::validate`]; its field names are
+    /// those of the plant (a wrapper exposing them as `nominal.*` adds the
+    /// prefix).
+    pub nominal: PlantParams,
+}
+
+fn perr(field: &'static str, message: String) -> ParamError {
+    ParamError { field, message }
+}
+
+fn check_finite(field: &'static str, v: f64) -> Result<(), ParamError> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(perr(field, format!("must be finite, got {v}")))
+    }
+}
+
+fn check_positive(field: &'static str, v: f64) -> Result<(), ParamError> {
+    check_finite(field, v)?;
+    if v > 0.0 {
+        Ok(())
+    } else {
+        Err(perr(field, format!("must be > 0, got {v}")))
+    }
+}
+
+fn check_non_negative(field: &'static str, v: f64) -> Result<(), ParamError> {
+    check_finite(field, v)?;
+    if v >= 0.0 {
+        Ok(())
+    } else {
+        Err(perr(field, format!("must be >= 0, got {v}")))
+    }
+}
+
+impl ControllerParams {
+    /// Check every field: positive finite gains (k₂ > ½ so that
+    /// K̃ = min(2k₁, 2k₂ − 1) of eq 29 is positive), c > 0, filter ω_n > 0 and
+    /// ζ > 0, non-negative PD gains, positive limits when enabled, a finite
+    /// θ_d, and the nominal plant parameters.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check_positive("controller.k1", self.gains.k1)?;
+        check_positive("controller.k2", self.gains.k2)?;
+        if self.gains.k2 <= 0.5 {
+            return Err(perr(
+                "controller.k2",
+                format!(
+                    "must be > 0.5 (K̃ = min(2k1, 2k2 - 1) of eq 29 must be positive), got {}",
+                    self.gains.k2
+                ),
+            ));
+        }
+        check_positive("observer.c", self.observer.c)?;
+        check_positive("filter.omega", self.filter.omega)?;
+        check_positive("filter.zeta", self.filter.zeta)?;
+        check_non_negative("rollYaw.kpPhi", self.roll_yaw.kp_phi)?;
+        check_non_negative("rollYaw.kdPhi", self.roll_yaw.kd_phi)?;
+        check_non_negative("rollYaw.kpPsi", self.roll_yaw.kp_psi)?;
+        check_non_negative("rollYaw.kdPsi", self.roll_yaw.kd_psi)?;
+        if self.limits.enabled {
+            for (i, name) in LIMIT_NAMES.iter().enumerate() {
+                check_positive(name, self.limits.max[i])?;
+            }
+        } else {
+            for (i, name) in LIMIT_NAMES.iter().enumerate() {
+                if self.limits.max[i].is_nan() {
+                    return Err(perr(name, "must not be NaN".to_string()));
+                }
+            }
+        }
+        check_finite("reference.thetaD", self.reference.theta_d)?;
+        self.nominal.validate()
+    }
+
+    /// Check an FMI integer code of `observer.order` (0, 1 or 2).
+    pub fn observer_order_from_code(code: i32) -> Result<ObserverOrder, ParamError> {
+        ObserverOrder::from_code(code).ok_or_else(|| {
+            perr(
+                "observer.order",
+                format!("must be 0 (off), 1 (paper's NDO) or 2 (extended state), got {code}"),
+            )
+        })
+    }
+}
+
+/// What the controller outputs at one sample.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+pub struct ControlOutput {
+    /// τ = [X Y Z K M N], body frame, N and N·m: [X Y Z M] from eq 21/28,
+    /// K and N from the roll/yaw PD, then the optional limits.
+    pub tau: Vector6<f64>,
+    /// d̂ = M₄ d̂_a on [X Y Z M], N and N·m (eq 23 at acceleration level, SPEC 8.5).
+    pub disturbance_estimate: Vector4<f64>,
+    /// x₁d = [x_d y_d z_d θ_d] (NED z).
+    pub reference: Vector4<f64>,
+    /// e₁ = x₁ − x₁d (eq 15).
+    pub error: Vector4<f64>,
+    /// V₂ = ½(e₁ᵀe₁ + e₂ᵀe₂) (eq 19); with the command filter
+    /// ½(ṽ₁ᵀṽ₁ + e₂ᵀe₂), e₂ = x₂ − α₁^f (the function that decreases).
+    pub lyapunov: f64,
+}
+
+/// Why a sample was refused.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ControlError {
+    /// The sample time is before the committed one.
+    TimeBeforeCommitted {
+        /// Requested time, s.
+        t: f64,
+        /// Time of the committed sample, s.
+        committed: f64,
+    },
+    /// The time, the measured state or the external reference is not finite.
+    NotFinite,
+}
+
+impl std::fmt::Display for ControlError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ControlError::TimeBeforeCommitted { t, committed } => {
+                write!(
+                    f,
+                    "sample at t = {t} s is before the committed sample at {committed} s"
+                )
+            }
+            ControlError::NotFinite => write!(f, "time, measured state or reference is not finite"),
+        }
+    }
+}
+
+impl std::error::Error for ControlError {}
+
+/// The controller's memory between samples: everything the next sample's
+/// observer measurement and command-filter propagation need.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Committed {
+    /// Time of the committed sample, s.
+    pub t: f64,
+    /// x₂ measured at `t`.
+    pub x2: Vector4<f64>,
+    /// θ measured at `t` (f₁ of the ξ propagation).
+    pub theta: f64,
+    /// Known acceleration a = f₂ + B u at `t`, with the u held from `t` on.
+    pub a_start: Vector4<f64>,
+    /// M₄ at `t` (force-level observer).
+    pub m4: Matrix4<f64>,
+    /// α₁ at `t` (held over the next step by the command filter).
+    pub alpha1: Vector4<f64>,
+    /// Observer state after the measurement at `t`.
+    pub observer: ObserverState,
+    /// Command filter and ξ at `t`.
+    pub filter: CommandFilterState,
+    /// The output at `t` (its τ is the control held over the next step).
+    pub output: ControlOutput,
+}
+
+/// The backstepping trajectory-tracking controller with disturbance observer
+/// (eq 14–31), generic over its nominal model (default: the plant physics in
+/// calm water, [`NominalModel`]).
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Controller<N = NominalModel> {
+    params: ControllerParams,
+    model: N,
+    reference: Reference,
+    committed: Option<Committed>,
+    /// +1: the Lyapunov-consistent coupling −f₁ᵀe₁ (SPEC 8.4). −1 only through
+    /// [`Controller::flip_coupling_sign_for_test`].
+    coupling_sign: f64,
+}
+
+impl Controller<NominalModel> {
+    /// A controller whose nominal model is built from `params.nominal` (calm
+    /// water). Fails on invalid parameters, naming the field.
+    pub fn new(params: ControllerParams) -> Result<Self, ParamError> {
+        params.validate()?;
+        let model = NominalModel::new(&params.nominal)?;
+        Ok(Self::assemble(params, model))
+    }
+}
+
+impl<N: NominalDynamics> Controller<N> {
+    /// A controller on a caller-supplied nominal model (`params.nominal` is
+    /// still validated but not used to build the model).
+    pub fn with_model(params: ControllerParams, model: N) -> Result<Self, ParamError> {
+        params.validate()?;
+        Ok(Self::assemble(params, model))
+    }
+
+    fn assemble(params: ControllerParams, model: N) -> Self {
+        let reference = Reference::new(params.reference);
+        Controller {
+            params,
+            model,
+            reference,
+            committed: None,
+            coupling_sign: 1.0,
+        }
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &ControllerParams {
+        &self.params
+    }
+
+    /// The nominal model.
+    pub fn model(&self) -> &N {
+        &self.model
+    }
+
+    /// The last committed sample, if any (its `output.tau` is the control
+    /// being held).
+    pub fn committed(&self) -> Option<&Committed> {
+        self.committed.as_ref()
+    }
+
+    /// Forget every sample: the next one starts the observer from d̂ = 0 and
+    /// the command filter at rest.
+    pub fn reset(&mut self) {
+        self.committed = None;
+    }
+
+    /// Replace the sign of the coupling term by the +f₁ᵀe₁ of the paper's
+    /// eq 21 typo (SPEC 8.4). Only for the test that shows that this law
+    /// violates the Lyapunov decrease; never use it otherwise.
+    #[doc(hidden)]
+    pub fn flip_coupling_sign_for_test(&mut self) {
+        self.coupling_sign = -self.coupling_sign;
+    }
+
+    /// The control and the other outputs for the state `measured` (12-vector
+    /// [x y z φ θ ψ u v w p q r]) at time `t`, with the external reference
+    /// `external` (ignored with the built-in reference). Pure: see the module
+    /// doc. A `t` at or before the committed sample uses the committed
+    /// observer and filter states as they are.
+    pub fn output(&self, t: f64, measured: &State, external: &ReferenceSample) -> ControlOutput {
+        self.evaluate(t, measured, external).output
+    }
+
+    /// Accept the sample at `t` (module doc) and return its output, whose τ
+    /// is to be held until the next sample. Refuses a time before the
+    /// committed sample and non-finite inputs, leaving the controller as it
+    /// was. A second commit at the same `t` replaces the output but does not
+    /// measure again.
+    pub fn commit(
+        &mut self,
+        t: f64,
+        measured: &State,
+        external: &ReferenceSample,
+    ) -> Result<ControlOutput, ControlError> {
+        if !t.is_finite()
+            || measured.iter().any(|v| !v.is_finite())
+            || external
+                .x1d
+                .iter()
+                .chain(external.dx1d.iter())
+                .chain(external.ddx1d.iter())
+                .any(|v| !v.is_finite())
+        {
+            return Err(ControlError::NotFinite);
+        }
+        if let Some(c) = &self.committed {
+            if t < c.t {
+                return Err(ControlError::TimeBeforeCommitted { t, committed: c.t });
+            }
+        }
+        let c = self.evaluate(t, measured, external);
+        self.committed = Some(c);
+        Ok(c.output)
+    }
+
+    /// The whole computation of one sample, without side effects.
+    fn evaluate(&self, t: f64, x: &State, external: &ReferenceSample) -> Committed {
+        let p = &self.params;
+        let (k1, k2) = (p.gains.k1, p.gains.k2);
+        let x1 = Vector4::new(x[0], x[1], x[2], x[4]);
+        let x2 = Vector4::new(x[6], x[7], x[8], x[10]);
+        let theta = x1[3];
+        let nom = self.model.terms(t, &x1, &x2);
+
+        // Reference, step 1 (eq 15-17).
+        let r = self.reference.sample(t, external);
+        let e1 = tracking_error(&x1, &r.x1d);
+        let alpha1 = virtual_control(k1, theta, &e1, &r.dx1d);
+
+        // Observer: fold in the step since the committed sample.
+        let prev = self.committed.as_ref().filter(|c| t > c.t);
+        let observer = match (prev, self.committed.as_ref()) {
+            (Some(c), _) => {
+                let h = t - c.t;
+                let held_u = Vector4::new(
+                    c.output.tau[0],
+                    c.output.tau[1],
+                    c.output.tau[2],
+                    c.output.tau[4],
+                );
+                let a_end = nom.f2 + nom.b * held_u;
+                let mut d_meas = measure(h, &c.x2, &x2, &c.a_start, &a_end);
+                if p.observer.level == EstimateLevel::Force {
+                    d_meas = (c.m4 + nom.m4) * d_meas * 0.5;
+                }
+                p.observer.update(&c.observer, t, h, &d_meas)
+            }
+            (None, Some(c)) => c.observer,
+            (None, None) => ObserverState::zero(t),
+        };
+        let (d_a_hat, d_hat) = match p.observer.level {
+            EstimateLevel::Acceleration => {
+                let da = p.observer.estimate(&observer, t);
+                (da, nom.m4 * da)
+            }
+            EstimateLevel::Force => {
+                let d = p.observer.estimate(&observer, t);
+                (nom.b * d, d)
+            }
+        };
+
+        // Command filter and ξ at t.
+        let filter = match (prev, self.committed.as_ref()) {
+            (Some(c), _) => p
+                .filter
+                .propagate(&c.filter, &c.alpha1, c.theta, k1, t - c.t),
+            (None, Some(c)) => c.filter,
+            (None, None) => CommandFilterState::at_rest(&alpha1),
+        };
+
+        // Step 2 (eq 19-21 or eq 28).
+        let (e2, a1dot, coupling_err, v) = match p.alpha_dot {
+            AlphaDotMode::Analytic => {
+                let e2 = x2 - alpha1;
+                let ad = alpha1_dot(k1, theta, &x2, &e1, &r.dx1d, &r.ddx1d);
+                (e2, ad, e1, lyapunov(&e1, &e2))
+            }
+            AlphaDotMode::CommandFilter => {
+                let e2 = x2 - filter.alpha_f;
+                let v1 = e1 - filter.xi;
+                (e2, filter.alpha_f_dot, v1, lyapunov(&v1, &e2))
+            }
+        };
+        let u4 = control_law(
+            &nom.m4,
+            &nom.f2,
+            k2,
+            theta,
+            &e2,
+            &a1dot,
+            &d_a_hat,
+            &coupling_err,
+            self.coupling_sign,
+        );
+
+        // Roll/yaw PD (extension) and limits.
+        let (k_roll, n_yaw) = roll_yaw_pd(&p.roll_yaw, x);
+        let mut tau = Vector6::new(u4[0], u4[1], u4[2], k_roll, u4[3], n_yaw);
+        if p.limits.enabled {
+            for i in 0..6 {
+                tau[i] = tau[i].clamp(-p.limits.max[i], p.limits.max[i]);
+            }
+        }
+        let applied = Vector4::new(tau[0], tau[1], tau[2], tau[4]);
+
+        Committed {
+            t,
+            x2,
+            theta,
+            a_start: nom.f2 + nom.b * applied,
+            m4: nom.m4,
+            alpha1,
+            observer,
+            filter,
+            output: ControlOutput {
+                tau,
+                disturbance_estimate: d_hat,
+                reference: r.x1d,
+                error: e1,
+                lyapunov: v,
+            },
+        }
+    }
+}

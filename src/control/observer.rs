@@ -1,0 +1,251 @@
+//! Nonlinear disturbance observer (paper eq 23–27, after Chen 2000/2004), at
+//! acceleration level and discretized for a sampled loop (SPEC section 4,
+//! 8.5).
+//!
+//! Continuous form. With p(x₂) = c·x₂ and L = ∂p/∂x₂ = c·I, the observer
+//! d̂_a = χ + p, χ̇ = −Lχ − L(p + f₂ + Bu) gives dd̂_a/dt = c(d_a − d̂_a),
+//! where d_a = ẋ₂ − f₂ − Bu is the disturbance **acceleration** of eq 14.
+//! This holds whatever M(t) does, whereas p = c·M x₂ would report Ṁx₂ (added
+//! mass vanishing during the exit) as a disturbance. The generalized force
+//! reported is d̂ = M₄ d̂_a.
+//!
+//! Sampled form. The controller sees x₂ only at samples t_k, and u is held
+//! over [t_{k−1}, t_k]. Over that step
+//! x₂(t_k) − x₂(t_{k−1}) = ∫ (f₂ + B u_{k−1} + d_a) dt, so
+//!
+//! d_meas,k = (x₂(t_k) − x₂(t_{k−1}))/h − ½(a(t_{k−1}) + a(t_k)),
+//! a = f₂ + B u_{k−1} (both ends with the held u of that step),
+//!
+//! is the mean of d_a over the step (trapezoid error O(h² ä)), i.e. d_a at
+//! the mid-step t_{k−½}. It is then filtered:
+//! - order 1 (the paper's NDO): d̂_a,k = d̂_a,k−1 + (1 − e^{−ch})(d_meas,k − d̂_a,k−1),
+//!   the exact discretization of dd̂_a/dt = c(d_a − d̂_a) with d_a constant
+//!   over the step. Its error on a sinusoid of amplitude A and frequency ω is
+//!   A ω/√(c² + ω²).
+//! - order 2 (extended state, also estimating ḋ_a): a (d, ḋ) tracker with a
+//!   double pole at bandwidth c, at the measurement instants t_{k−½}; its
+//!   estimate is extrapolated by ½h to t_k. Its error on a sinusoid is
+//!   A ω²/(c² + ω²).
+//! - order 0: no observer (d̂ = 0).
+use nalgebra::Vector4;
+use serde::{Deserialize, Serialize};
+
+/// Observer order (FMI parameter `observer.order`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum ObserverOrder {
+    /// 0: no observer, d̂ = 0.
+    Off,
+    /// 1: the paper's first-order NDO (eq 23–27) at acceleration level.
+    #[default]
+    First,
+    /// 2: second-order (d, ḋ) extended-state observer, both poles at c.
+    Second,
+}
+
+impl ObserverOrder {
+    /// FMI integer code (0, 1, 2).
+    pub fn code(self) -> i32 {
+        match self {
+            ObserverOrder::Off => 0,
+            ObserverOrder::First => 1,
+            ObserverOrder::Second => 2,
+        }
+    }
+
+    /// Inverse of [`ObserverOrder::code`]; `None` for an unknown code.
+    pub fn from_code(code: i32) -> Option<Self> {
+        match code {
+            0 => Some(ObserverOrder::Off),
+            1 => Some(ObserverOrder::First),
+            2 => Some(ObserverOrder::Second),
+            _ => None,
+        }
+    }
+}
+
+/// What the observer filters (FMI parameter `observer.level`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum EstimateLevel {
+    /// 0: the disturbance acceleration d_a of eq 14 (the paper's NDO with
+    /// p = c·x₂); d̂ = M₄ d̂_a is reported.
+    #[default]
+    Acceleration,
+    /// 1: the generalized force: the same measurement weighted by the step's
+    /// mean mass submatrix, D_meas = ½(M₄,k−1 + M₄,k) d_meas, is filtered;
+    /// d̂_a = M₄⁻¹ d̂ is used by the control law. Its lag on d is exactly the
+    /// formula of the module doc even while M₄ changes (no (1/c)Ṁ₄M₄⁻¹d
+    /// term).
+    Force,
+}
+
+impl EstimateLevel {
+    /// FMI integer code: 0 acceleration, 1 force.
+    pub fn code(self) -> i32 {
+        match self {
+            EstimateLevel::Acceleration => 0,
+            EstimateLevel::Force => 1,
+        }
+    }
+
+    /// Inverse of [`EstimateLevel::code`]; `None` for an unknown code.
+    pub fn from_code(code: i32) -> Option<Self> {
+        match code {
+            0 => Some(EstimateLevel::Acceleration),
+            1 => Some(EstimateLevel::Force),
+            _ => None,
+        }
+    }
+}
+
+/// Observer parameters (FMI names `observer.c`, `observer.order`,
+/// `observer.level`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ObserverParams {
+    /// Bandwidth c of eq 25 (p = c·x₂, L = c·I), 1/s. Paper: 50.
+    pub c: f64,
+    /// Order: 0 off, 1 the paper's NDO, 2 the extended-state observer.
+    pub order: ObserverOrder,
+    /// Filtered quantity: disturbance acceleration (paper) or force.
+    pub level: EstimateLevel,
+}
+
+impl Default for ObserverParams {
+    fn default() -> Self {
+        ObserverParams {
+            c: 50.0,
+            order: ObserverOrder::First,
+            level: EstimateLevel::Acceleration,
+        }
+    }
+}
+
+/// Observer state between samples, all at acceleration level (m/s², rad/s²).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+pub struct ObserverState {
+    /// Order 1: d̂_a at the last sample. Order 2: d̂_a at `t_meas`.
+    pub d: Vector4<f64>,
+    /// Order 2: estimate of ḋ_a at `t_meas` (zero for order 1).
+    pub d_rate: Vector4<f64>,
+    /// Order 2: the instant the state refers to (the last mid-step); order 1:
+    /// the last sample.
+    pub t_meas: f64,
+}
+
+impl ObserverState {
+    /// The zero estimate, referred to time `t0` (the first sample).
+    pub fn zero(t0: f64) -> Self {
+        ObserverState {
+            d: Vector4::zeros(),
+            d_rate: Vector4::zeros(),
+            t_meas: t0,
+        }
+    }
+}
+
+/// The disturbance-acceleration measurement of one sampled step (module doc):
+/// d_meas = (x₂,k − x₂,k−1)/h − ½(a_start + a_end), a = f₂ + B u_held at the
+/// step's start and end.
+pub fn measure(
+    h: f64,
+    x2_prev: &Vector4<f64>,
+    x2_now: &Vector4<f64>,
+    a_start: &Vector4<f64>,
+    a_end: &Vector4<f64>,
+) -> Vector4<f64> {
+    (x2_now - x2_prev) / h - (a_start + a_end) * 0.5
+}
+
+impl ObserverParams {
+    /// Fold in the measurement `d_meas` of the step [t_k − h, t_k] (its
+    /// midpoint is t_k − h/2) and return the new state. Order 1: the
+    /// exact-lag update of the module doc. Order 2: predict (d, ḋ) from
+    /// `t_meas` to the new midpoint over Δ, then correct with α = 1 − ρ²,
+    /// β = (1 − ρ)², ρ = e^{−cΔ} (the discrete α-β tracker whose two poles are
+    /// both at e^{−cΔ}, i.e. both continuous poles at −c).
+    pub fn update(
+        &self,
+        s: &ObserverState,
+        t_k: f64,
+        h: f64,
+        d_meas: &Vector4<f64>,
+    ) -> ObserverState {
+        match self.order {
+            ObserverOrder::Off => ObserverState::zero(t_k),
+            ObserverOrder::First => {
+                let g = -(-self.c * h).exp_m1();
+                ObserverState {
+                    d: s.d + (d_meas - s.d) * g,
+                    d_rate: Vector4::zeros(),
+                    t_meas: t_k,
+                }
+            }
+            ObserverOrder::Second => {
+                let t_mid = t_k - 0.5 * h;
+                let dt = t_mid - s.t_meas;
+                if dt <= 0.0 {
+                    return *s;
+                }
+                let rho = (-self.c * dt).exp();
+                let alpha = 1.0 - rho * rho;
+                let beta = (1.0 - rho) * (1.0 - rho);
+                let d_pred = s.d + s.d_rate * dt;
+                let innov = d_meas - d_pred;
+                ObserverState {
+                    d: d_pred + innov * alpha,
+                    d_rate: s.d_rate + innov * (beta / dt),
+                    t_meas: t_mid,
+                }
+            }
+        }
+    }
+
+    /// d̂_a at time `t` from state `s`: order 1 the state itself, order 2
+    /// extrapolated from `t_meas` to `t` with the rate estimate.
+    pub fn estimate(&self, s: &ObserverState, t: f64) -> Vector4<f64> {
+        match self.order {
+            ObserverOrder::Off => Vector4::zeros(),
+            ObserverOrder::First => s.d,
+            ObserverOrder::Second => s.d + s.d_rate * (t - s.t_meas),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Drive the observer with the exact step means of d(t) = A sin(ωt).
+    fn run(order: ObserverOrder, omega: f64) -> f64 {
+        let p = ObserverParams { c: 50.0, order };
+        let h = 1e-3;
+        let mut s = ObserverState::zero(0.0);
+        let mut worst: f64 = 0.0;
+        for k in 1..=3000 {
+            let t = k as f64 * h;
+            // mean of sin over [t−h, t]
+            let mean = ((omega * (t - h)).cos() - (omega * t).cos()) / (omega * h);
+            s = p.update(&s, t, h, &Vector4::repeat(mean));
+            if t > 1.0 {
+                let e = p.estimate(&s, t)[0] - (omega * t).sin();
+                worst = worst.max(e.abs());
+            }
+        }
+        worst
+    }
+
+    #[test]
+    fn first_order_lag_matches_formula() {
+        let w = 2.0 * std::f64::consts::PI;
+        let e = run(ObserverOrder::First, w);
+        let theory = w / (50.0f64.powi(2) + w * w).sqrt();
+        assert!((e / theory - 1.0).abs() < 0.05, "{e} vs {theory}");
+    }
+
+    #[test]
+    fn second_order_lag_matches_formula() {
+        let w = 2.0 * std::f64::consts::PI;
+        let e = run(ObserverOrder::Second, w);
+        let theory = w * w / (50.0f64.powi(2) + w * w);
+        assert!((e / theory - 1.0).abs() < 0.1, "{e} vs {theory}");
+    }
+}

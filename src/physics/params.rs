@@ -1,0 +1,475 @@
+//! Parameters of the plant: vehicle, environment, disturbances, initial state
+//! and numerics (SPEC 3, 6). Every field has a dotted FMI-style name (the
+//! serde name of the field inside its group, e.g. `vehicle.mass`), used in
+//! [`ParamError::field`]. The defaults are the documented default vehicle and
+//! the default scenario of SPEC 6; see docs/plant-model.md for the rationale of
+//! each value.
+
+use nalgebra::{Vector3, Vector6};
+use serde::{Deserialize, Serialize};
+
+use super::disturbance::waves::WaveParams;
+use super::disturbance::wind::WindParams;
+
+/// Geometry, mass properties and hydrodynamic coefficients of the vehicle.
+///
+/// The body origin lies on the hull axis at the longitudinal station of the
+/// centre of gravity (paper section 4: l_u and l_d are measured from the
+/// centre of mass), so the default `x_g` is 0. Inertia is about the body
+/// origin, in body axes, with the sign convention of eq 4.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct VehicleParams {
+    /// m, kg (`vehicle.mass`).
+    pub mass: f64,
+    /// I_x, kg·m² (`vehicle.Ix`).
+    #[serde(rename = "Ix")]
+    pub i_x: f64,
+    /// I_y, kg·m² (`vehicle.Iy`).
+    #[serde(rename = "Iy")]
+    pub i_y: f64,
+    /// I_z, kg·m² (`vehicle.Iz`).
+    #[serde(rename = "Iz")]
+    pub i_z: f64,
+    /// I_xy product of inertia (enters eq 4 as −I_xy), kg·m² (`vehicle.Ixy`).
+    #[serde(rename = "Ixy")]
+    pub i_xy: f64,
+    /// I_xz, kg·m² (`vehicle.Ixz`).
+    #[serde(rename = "Ixz")]
+    pub i_xz: f64,
+    /// I_yz, kg·m² (`vehicle.Iyz`).
+    #[serde(rename = "Iyz")]
+    pub i_yz: f64,
+    /// x_G of r_g, m (`vehicle.xG`).
+    #[serde(rename = "xG")]
+    pub x_g: f64,
+    /// y_G of r_g, m (`vehicle.yG`).
+    #[serde(rename = "yG")]
+    pub y_g: f64,
+    /// z_G of r_g (positive: below the hull axis), m (`vehicle.zG`).
+    #[serde(rename = "zG")]
+    pub z_g: f64,
+    /// Hull radius R, m (`vehicle.radius`).
+    pub radius: f64,
+    /// l_u: body origin to the nose end, m (`vehicle.lu`).
+    #[serde(rename = "lu")]
+    pub l_u: f64,
+    /// l_d: body origin to the tail end, m (`vehicle.ld`).
+    #[serde(rename = "ld")]
+    pub l_d: f64,
+    /// Wing span tip to tip, including the part inside the hull, m (`vehicle.wingSpan`).
+    /// A span not larger than 2R means no wings.
+    #[serde(rename = "wingSpan")]
+    pub wing_span: f64,
+    /// Wing chord, m (`vehicle.wingChord`).
+    #[serde(rename = "wingChord")]
+    pub wing_chord: f64,
+    /// Wing thickness, m (`vehicle.wingThickness`).
+    #[serde(rename = "wingThickness")]
+    pub wing_thickness: f64,
+    /// Body x of the wing mid-chord line, m (`vehicle.wingX`).
+    #[serde(rename = "wingX")]
+    pub wing_x: f64,
+    /// Body z of the wing mid-plane, m (`vehicle.wingZ`).
+    #[serde(rename = "wingZ")]
+    pub wing_z: f64,
+    /// Surge added mass as a fraction of the displaced mass of the submerged
+    /// hull, −X_u̇ = k_x ρ_w ∇_hull λ_hull (`vehicle.addedMassSurge`).
+    #[serde(rename = "addedMassSurge")]
+    pub added_mass_surge: f64,
+    /// Axial drag coefficient of the hull on its frontal area πR² (`vehicle.cdAxial`).
+    #[serde(rename = "cdAxial")]
+    pub cd_axial: f64,
+    /// Cross-flow drag coefficient of the hull on its diameter 2R per unit length (`vehicle.cdCrossflow`).
+    #[serde(rename = "cdCrossflow")]
+    pub cd_crossflow: f64,
+    /// Wing zero-lift drag coefficient C_D0 (`vehicle.wingCd0`).
+    #[serde(rename = "wingCd0")]
+    pub wing_cd0: f64,
+    /// Wing flat-plate drag at 90° angle of attack, added as C_D90 sin²α (`vehicle.wingCd90`).
+    #[serde(rename = "wingCd90")]
+    pub wing_cd90: f64,
+    /// Oswald efficiency e of the induced drag C_L²/(π e AR) (`vehicle.wingOswald`).
+    #[serde(rename = "wingOswald")]
+    pub wing_oswald: f64,
+    /// Factor on the lift-curve slope a = 2π AR/(AR + 2); 0 switches lift off (`vehicle.wingLiftScale`).
+    #[serde(rename = "wingLiftScale")]
+    pub wing_lift_scale: f64,
+    /// Linear damping in water on [u v w p q r], N·s/m and N·m·s (`vehicle.linearDampingWater`).
+    #[serde(rename = "linearDampingWater")]
+    pub linear_damping_water: [f64; 6],
+    /// Linear damping in air on [u v w p q r] (`vehicle.linearDampingAir`);
+    /// the model blends the two by λ.
+    #[serde(rename = "linearDampingAir")]
+    pub linear_damping_air: [f64; 6],
+}
+
+impl Default for VehicleParams {
+    fn default() -> Self {
+        Self {
+            mass: 32.5,
+            i_x: 0.25,
+            i_y: 16.4,
+            i_z: 16.5,
+            i_xy: 0.0,
+            i_xz: 0.0,
+            i_yz: 0.0,
+            x_g: 0.0,
+            y_g: 0.0,
+            z_g: 0.02,
+            radius: 0.06,
+            l_u: 1.80,
+            l_d: 0.68,
+            wing_span: 1.2,
+            wing_chord: 0.2,
+            wing_thickness: 0.02,
+            wing_x: 0.1,
+            wing_z: 0.0,
+            added_mass_surge: 0.04,
+            cd_axial: 0.3,
+            cd_crossflow: 1.1,
+            wing_cd0: 0.02,
+            wing_cd90: 1.2,
+            wing_oswald: 0.8,
+            wing_lift_scale: 1.0,
+            linear_damping_water: [2.0, 10.0, 10.0, 0.5, 2.0, 2.0],
+            linear_damping_air: [0.1, 0.5, 0.5, 0.05, 0.2, 0.2],
+        }
+    }
+}
+
+/// Fluid densities and gravity.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct EnvironmentParams {
+    /// ρ_w, kg/m³ (`environment.rhoWater`).
+    #[serde(rename = "rhoWater")]
+    pub rho_water: f64,
+    /// ρ_air, kg/m³ (`environment.rhoAir`).
+    #[serde(rename = "rhoAir")]
+    pub rho_air: f64,
+    /// g, m/s² (`environment.gravity`).
+    pub gravity: f64,
+}
+
+impl Default for EnvironmentParams {
+    fn default() -> Self {
+        Self {
+            rho_water: 1025.0,
+            rho_air: 1.225,
+            gravity: 9.81,
+        }
+    }
+}
+
+/// The paper's synthetic disturbance (eq 30).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SyntheticParams {
+    /// Switch (`synthetic.enabled`).
+    pub enabled: bool,
+    /// Overall factor on eq 30 (`synthetic.scale`).
+    pub scale: f64,
+}
+
+impl Default for SyntheticParams {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            scale: 1.0,
+        }
+    }
+}
+
+/// Initial state: η(0) = [x y z φ θ ψ] (NED, eq 2 angles) and ν(0) = [u v w p q r].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct InitialState {
+    /// η(0) (`initial.eta.x` … `initial.eta.psi`).
+    pub eta: Vector6<f64>,
+    /// ν(0) (`initial.nu.u` … `initial.nu.r`).
+    pub nu: Vector6<f64>,
+}
+
+impl Default for InitialState {
+    /// SPEC 6: height −2 m (z = +2), θ = 0.698 rad, ν = [0.169 0 0.1333 0 0 0].
+    fn default() -> Self {
+        Self {
+            eta: Vector6::new(0.0, 0.0, 2.0, 0.0, 0.698, 0.0),
+            nu: Vector6::new(0.169, 0.0, 0.1333, 0.0, 0.0, 0.0),
+        }
+    }
+}
+
+/// Discretisation and integrator settings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Numerics {
+    /// Axial hull slices for immersion, added mass and drag (`numerics.hullSlices`).
+    #[serde(rename = "hullSlices")]
+    pub hull_slices: usize,
+    /// Span strips per wing (`numerics.wingStrips`).
+    #[serde(rename = "wingStrips")]
+    pub wing_strips: usize,
+    /// Panel mesh of the Froude-Krylov load: panels along the hull (`numerics.panelAxial`).
+    #[serde(rename = "panelAxial")]
+    pub panel_axial: usize,
+    /// Panels around the hull (`numerics.panelAround`).
+    #[serde(rename = "panelAround")]
+    pub panel_around: usize,
+    /// Panels along each wing's span (`numerics.panelSpan`).
+    #[serde(rename = "panelSpan")]
+    pub panel_span: usize,
+    /// Relative tolerance of the Dormand-Prince error control (`numerics.rtol`).
+    pub rtol: f64,
+    /// Absolute tolerance (`numerics.atol`), in state units (m, rad, m/s, rad/s).
+    pub atol: f64,
+    /// Largest internal step, s (`numerics.maxStep`).
+    #[serde(rename = "maxStep")]
+    pub max_step: f64,
+}
+
+impl Default for Numerics {
+    fn default() -> Self {
+        Self {
+            hull_slices: 40,
+            wing_strips: 6,
+            panel_axial: 40,
+            panel_around: 16,
+            panel_span: 6,
+            rtol: 1e-6,
+            atol: 1e-8,
+            max_step: 5e-3,
+        }
+    }
+}
+
+/// Everything the plant needs. `Default` is the default vehicle and the
+/// default scenario of SPEC 6 (synthetic load on, scale 1; wind and waves off).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PlantParams {
+    /// Vehicle (`vehicle.*`).
+    pub vehicle: VehicleParams,
+    /// Environment (`environment.*`).
+    pub environment: EnvironmentParams,
+    /// Wind of eq 6 (`wind.*`).
+    pub wind: WindParams,
+    /// Airy wave of eq 7-9 (`waves.*`).
+    pub waves: WaveParams,
+    /// Synthetic load of eq 30 (`synthetic.*`).
+    pub synthetic: SyntheticParams,
+    /// Initial state (`initial.*`).
+    pub initial: InitialState,
+    /// Numerics (`numerics.*`).
+    pub numerics: Numerics,
+}
+
+/// Default wind parameters: off; 5 m/s from the north if switched on.
+fn default_wind() -> WindParams {
+    WindParams {
+        enabled: false,
+        velocity: Vector3::new(-5.0, 0.0, 0.0),
+        drag: Vector3::new(0.02, 0.6, 0.6),
+        r_wp: Vector3::new(0.5, 0.0, 0.0),
+    }
+}
+
+/// Default wave parameters: off; 0.1 m amplitude, ω = 2 rad/s, head sea if switched on.
+fn default_waves() -> WaveParams {
+    WaveParams {
+        enabled: false,
+        amplitude: 0.1,
+        omega: 2.0,
+        heading: 0.0,
+    }
+}
+
+impl Default for PlantParams {
+    fn default() -> Self {
+        Self {
+            vehicle: VehicleParams::default(),
+            environment: EnvironmentParams::default(),
+            wind: default_wind(),
+            waves: default_waves(),
+            synthetic: SyntheticParams::default(),
+            initial: InitialState::default(),
+            numerics: Numerics::default(),
+        }
+    }
+}
+
+/// A rejected parameter: `field` is the dotted FMI-style name.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ParamError {
+    /// Dotted name, e.g. `vehicle.mass`, `numerics.hullSlices`.
+    pub field: &'static str,
+    /// Why it was rejected.
+    pub message: String,
+}
+
+impl std::fmt::Display for ParamError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "invalid parameter {}: {}", self.field, self.message)
+    }
+}
+
+impl std::error::Error for ParamError {}
+
+/// Names of the six components of η, ν and the linear-damping arrays.
+const ETA_NAMES: [&str; 6] = [
+    "initial.eta.x",
+    "initial.eta.y",
+    "initial.eta.z",
+    "initial.eta.phi",
+    "initial.eta.theta",
+    "initial.eta.psi",
+];
+const NU_NAMES: [&str; 6] = [
+    "initial.nu.u",
+    "initial.nu.v",
+    "initial.nu.w",
+    "initial.nu.p",
+    "initial.nu.q",
+    "initial.nu.r",
+];
+
+/// Largest slice/strip/panel count accepted (keeps one evaluation bounded).
+pub const MAX_RESOLUTION: usize = 4096;
+
+fn err(field: &'static str, message: impl Into<String>) -> ParamError {
+    ParamError {
+        field,
+        message: message.into(),
+    }
+}
+
+fn finite(field: &'static str, v: f64) -> Result<(), ParamError> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(err(field, format!("must be finite, got {v}")))
+    }
+}
+
+fn positive(field: &'static str, v: f64) -> Result<(), ParamError> {
+    finite(field, v)?;
+    if v > 0.0 {
+        Ok(())
+    } else {
+        Err(err(field, format!("must be > 0, got {v}")))
+    }
+}
+
+fn non_negative(field: &'static str, v: f64) -> Result<(), ParamError> {
+    finite(field, v)?;
+    if v >= 0.0 {
+        Ok(())
+    } else {
+        Err(err(field, format!("must be >= 0, got {v}")))
+    }
+}
+
+fn count(field: &'static str, n: usize, min: usize) -> Result<(), ParamError> {
+    if (min..=MAX_RESOLUTION).contains(&n) {
+        Ok(())
+    } else {
+        Err(err(
+            field,
+            format!("must be in [{min}, {MAX_RESOLUTION}], got {n}"),
+        ))
+    }
+}
+
+impl PlantParams {
+    /// Check every field: finite numbers, positive masses, lengths, densities
+    /// and tolerances, a positive definite M_RB (eq 4), |φ(0)| < 90° (where T of
+    /// eq 2 is regular), resolutions within [1, MAX_RESOLUTION].
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let v = &self.vehicle;
+        positive("vehicle.mass", v.mass)?;
+        positive("vehicle.Ix", v.i_x)?;
+        positive("vehicle.Iy", v.i_y)?;
+        positive("vehicle.Iz", v.i_z)?;
+        finite("vehicle.Ixy", v.i_xy)?;
+        finite("vehicle.Ixz", v.i_xz)?;
+        finite("vehicle.Iyz", v.i_yz)?;
+        finite("vehicle.xG", v.x_g)?;
+        finite("vehicle.yG", v.y_g)?;
+        finite("vehicle.zG", v.z_g)?;
+        positive("vehicle.radius", v.radius)?;
+        positive("vehicle.lu", v.l_u)?;
+        positive("vehicle.ld", v.l_d)?;
+        non_negative("vehicle.wingSpan", v.wing_span)?;
+        if v.wing_span > 2.0 * v.radius {
+            positive("vehicle.wingChord", v.wing_chord)?;
+            positive("vehicle.wingThickness", v.wing_thickness)?;
+        } else {
+            non_negative("vehicle.wingChord", v.wing_chord)?;
+            non_negative("vehicle.wingThickness", v.wing_thickness)?;
+        }
+        finite("vehicle.wingX", v.wing_x)?;
+        finite("vehicle.wingZ", v.wing_z)?;
+        non_negative("vehicle.addedMassSurge", v.added_mass_surge)?;
+        non_negative("vehicle.cdAxial", v.cd_axial)?;
+        non_negative("vehicle.cdCrossflow", v.cd_crossflow)?;
+        non_negative("vehicle.wingCd0", v.wing_cd0)?;
+        non_negative("vehicle.wingCd90", v.wing_cd90)?;
+        positive("vehicle.wingOswald", v.wing_oswald)?;
+        non_negative("vehicle.wingLiftScale", v.wing_lift_scale)?;
+        for d in v.linear_damping_water {
+            non_negative("vehicle.linearDampingWater", d)?;
+        }
+        for d in v.linear_damping_air {
+            non_negative("vehicle.linearDampingAir", d)?;
+        }
+        let m_rb = super::rigid_body::m_rb(v);
+        if m_rb.cholesky().is_none() {
+            return Err(err(
+                "vehicle.Ix",
+                "rigid-body mass matrix M_RB (eq 4) is not positive definite: check inertia, products of inertia and r_g",
+            ));
+        }
+
+        let e = &self.environment;
+        positive("environment.rhoWater", e.rho_water)?;
+        non_negative("environment.rhoAir", e.rho_air)?;
+        positive("environment.gravity", e.gravity)?;
+
+        let w = &self.wind;
+        for c in w.velocity.iter() {
+            finite("wind.velocity", *c)?;
+        }
+        for c in w.drag.iter() {
+            non_negative("wind.drag", *c)?;
+        }
+        for c in w.r_wp.iter() {
+            finite("wind.rWp", *c)?;
+        }
+
+        let wv = &self.waves;
+        non_negative("waves.amplitude", wv.amplitude)?;
+        positive("waves.omega", wv.omega)?;
+        finite("waves.heading", wv.heading)?;
+
+        finite("synthetic.scale", self.synthetic.scale)?;
+
+        for (i, name) in ETA_NAMES.iter().enumerate() {
+            finite(name, self.initial.eta[i])?;
+        }
+        for (i, name) in NU_NAMES.iter().enumerate() {
+            finite(name, self.initial.nu[i])?;
+        }
+        if self.initial.eta[3].cos().abs() < 1e-6 {
+            return Err(err(
+                "initial.eta.phi",
+                "roll angle at ±90° is the singularity of T(η) in eq 2",
+            ));
+        }
+
+        let n = &self.numerics;
+        count("numerics.hullSlices", n.hull_slices, 1)?;
+        count("numerics.wingStrips", n.wing_strips, 1)?;
+        count("numerics.panelAxial", n.panel_axial, 1)?;
+        count("numerics.panelAround", n.panel_around, 3)?;
+        count("numerics.panelSpan", n.panel_span, 1)?;
+        positive("numerics.rtol", n.rtol)?;
+        positive("numerics.atol", n.atol)?;
+        positive("numerics.maxStep", n.max_step)?;
+        Ok(())
+    }
+}

@@ -1,0 +1,343 @@
+//! The plant: state, right-hand side and step (SPEC 3.1, 3.4).
+//!
+//! η̇ = J(η)ν (eq 1, 2);
+//! (M_RB + M_A(η, t)) ν̇ = τ + τ_dist − C_RB(ν)ν − C_A(ν)ν − D(ν)ν − g(η, t).
+//!
+//! - M_RB, C_RB: eq 4, 5 (5 with the typo of SPEC 8.2 corrected).
+//! - M_A: strip theory over the wetted hull slices and wing strips
+//!   ([`super::hydro::hydro_state`]); C_A(ν) = m2c(M_A, ν) (Kirchhoff form).
+//! - The Ṁ_A ν momentum term is NOT included: on water exit the momentum of
+//!   the entrained fluid is shed into the wake and the free surface rather than
+//!   given back to the body, and −Ṁ_A ν would push the vehicle out of the water
+//!   with a spurious force proportional to dλ/dt. Without it the equation is
+//!   M(η, t) ν̇ = F, exact for a fully submerged or fully emerged body.
+//! - D(ν)ν: hull drag, wing lift and drag, linear damping (hydro.rs).
+//! - g(η, t): weight at r_g and buoyancy ρ_w g ∇λ at the centroid of the part
+//!   below the local (wave) surface. The wave-induced buoyancy change (the
+//!   wetted volume following ζ) is in g, NOT in `disturbance`.
+//! - τ_dist (the `disturbance` output): the sum of the enabled synthetic load
+//!   (eq 30 × scale), wind (eq 6 × emerged fraction 1 − λ) and the wave
+//!   Froude-Krylov load (eq 10, 11: dynamic pressure of eq 9 integrated over
+//!   the wetted panels), body axes, about the body origin.
+
+use nalgebra::{Matrix3, Matrix6, SVector, Vector3, Vector6};
+use serde::{Deserialize, Serialize};
+
+use super::disturbance::panel::{PanelMesh, SurfaceSpec};
+use super::disturbance::synthetic::eq30;
+use super::disturbance::waves::AiryWave;
+use super::disturbance::wind;
+use super::geometry::VehicleGeometry;
+use super::hydro::{hydro_state, restoring, HydroContext, HydroState};
+use super::integrator::{dopri5, Tolerances};
+pub use super::integrator::{PhysicsError, StepReport};
+use super::kinematics::{eta_dot, rotation};
+use super::params::{ParamError, PlantParams};
+use super::rigid_body::{c_rb, coriolis_vector, m_rb, r_g};
+
+/// The 12-state [η; ν] = [x y z φ θ ψ u v w p q r].
+pub type State = SVector<f64, 12>;
+
+/// Medium phase of paper section 5.1, from λ.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[repr(i32)]
+pub enum Phase {
+    /// λ = 1: hull and wings fully under the (local) surface.
+    Submerged = 1,
+    /// 0 < λ < 1.
+    Crossing = 2,
+    /// λ = 0: nothing wetted.
+    Air = 3,
+}
+
+impl Phase {
+    /// Phase of an immersion ratio: 1 if λ = 1, 3 if λ = 0, 2 otherwise.
+    pub fn from_immersion(lambda: f64) -> Self {
+        if lambda >= 1.0 {
+            Self::Submerged
+        } else if lambda <= 0.0 {
+            Self::Air
+        } else {
+            Self::Crossing
+        }
+    }
+}
+
+/// Right-hand side and diagnostics at one (t, x, τ).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Evaluation {
+    /// ẋ = [J(η)ν; M⁻¹(τ + τ_dist + F)].
+    pub xdot: State,
+    /// λ = submerged volume / total volume.
+    pub immersion: f64,
+    /// Phase from λ.
+    pub phase: Phase,
+    /// τ_dist: synthetic (eq 30) + wind (eq 6 × (1 − λ)) + Froude-Krylov (eq 10, 11), body axes, N and N·m.
+    pub disturbance: Vector6<f64>,
+    /// ζ at the body origin (positive up), m; 0 in calm water.
+    pub wave_elevation: f64,
+    /// M = M_RB + M_A(η, t).
+    pub mass_matrix: Matrix6<f64>,
+    /// M_A(η, t).
+    pub added_mass: Matrix6<f64>,
+    /// F = −C_RB(ν)ν − C_A(ν)ν − D(ν)ν − g(η): the generalized force besides τ and τ_dist.
+    pub generalized_forces: Vector6<f64>,
+    /// g(η, t), the restoring vector (weight and buoyancy), as it enters the left-hand side.
+    pub restoring: Vector6<f64>,
+    /// −D(ν)ν (drag, wing lift and drag, linear damping).
+    pub damping: Vector6<f64>,
+    /// Buoyancy B = ρ_w g ∇ λ, N.
+    pub buoyancy: f64,
+    /// Centre of buoyancy r_b in body axes (S₁/(∇λ)); zero when λ = 0.
+    pub center_of_buoyancy: Vector3<f64>,
+}
+
+/// The plant model: parameters and the precomputed geometry and panel mesh.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Plant {
+    params: PlantParams,
+    geometry: VehicleGeometry,
+    m_rb: Matrix6<f64>,
+    wave: Option<AiryWave>,
+    mesh: Option<PanelMesh>,
+}
+
+impl Plant {
+    /// Validate `params` and precompute the geometry (and, with waves on, the
+    /// Airy wave and the panel mesh of the Froude-Krylov integral).
+    pub fn new(params: PlantParams) -> Result<Self, ParamError> {
+        params.validate()?;
+        let geometry = VehicleGeometry::new(&params);
+        let m_rb = m_rb(&params.vehicle);
+        let (wave, mesh) = if params.waves.enabled {
+            let v = &params.vehicle;
+            let n = &params.numerics;
+            let spec = SurfaceSpec {
+                radius: v.radius,
+                l_u: v.l_u,
+                l_d: v.l_d,
+                wing_span: v.wing_span,
+                wing_chord: v.wing_chord,
+                wing_thickness: v.wing_thickness,
+                wing_x: v.wing_x,
+                wing_z: v.wing_z,
+                n_axial: n.panel_axial,
+                n_around: n.panel_around,
+                n_span: n.panel_span,
+            };
+            (
+                Some(AiryWave::new(&params.waves, params.environment.gravity)),
+                Some(PanelMesh::new(&spec)),
+            )
+        } else {
+            (None, None)
+        };
+        Ok(Self {
+            params,
+            geometry,
+            m_rb,
+            wave,
+            mesh,
+        })
+    }
+
+    /// The parameters this plant was built from.
+    pub fn params(&self) -> &PlantParams {
+        &self.params
+    }
+
+    /// The precomputed hull slices and wing strips.
+    pub fn geometry(&self) -> &VehicleGeometry {
+        &self.geometry
+    }
+
+    /// M_RB of eq 4.
+    pub fn rigid_body_mass(&self) -> Matrix6<f64> {
+        self.m_rb
+    }
+
+    /// x(0) = [initial.eta; initial.nu].
+    pub fn initial_state(&self) -> State {
+        let mut x = State::zeros();
+        x.fixed_rows_mut::<6>(0).copy_from(&self.params.initial.eta);
+        x.fixed_rows_mut::<6>(6).copy_from(&self.params.initial.nu);
+        x
+    }
+
+    fn context(&self) -> HydroContext<'_> {
+        HydroContext {
+            geometry: &self.geometry,
+            vehicle: &self.params.vehicle,
+            environment: &self.params.environment,
+            wave: self.wave.as_ref(),
+        }
+    }
+
+    /// Immersion-dependent quantities (λ, M_A, S₁, −Dν) at pose `eta`, velocity `nu`, time `t`.
+    pub fn hydro(&self, t: f64, eta: &Vector6<f64>, nu: &Vector6<f64>) -> HydroState {
+        let r = rotation(eta[3], eta[4], eta[5]);
+        let pos = Vector3::new(eta[0], eta[1], eta[2]);
+        hydro_state(&self.context(), t, &pos, &r, nu)
+    }
+
+    /// g(η, t) of a given hydro state (weight at r_g, buoyancy ρ_w g ∇λ at the wetted centroid).
+    fn restoring_of(&self, hs: &HydroState, r: &Matrix3<f64>) -> Vector6<f64> {
+        let v = &self.params.vehicle;
+        let e = &self.params.environment;
+        restoring(
+            v.mass * e.gravity,
+            &r_g(v),
+            e.rho_water * e.gravity * hs.wetted_volume,
+            &hs.first_moment,
+            e.rho_water * e.gravity,
+            r,
+        )
+    }
+
+    /// M(η, t) = M_RB + M_A(η, t) (eq 4 plus strip-theory added mass).
+    pub fn mass_matrix(&self, t: f64, eta: &Vector6<f64>) -> Matrix6<f64> {
+        self.m_rb + self.hydro(t, eta, &Vector6::zeros()).added_mass
+    }
+
+    /// F(x, t) = −C_RB(ν)ν − C_A(ν)ν − D(ν)ν − g(η, t) (D includes wing lift),
+    /// so that M(η, t) ν̇ = τ + τ_dist + F.
+    pub fn generalized_forces(&self, t: f64, x: &State) -> Vector6<f64> {
+        let (eta, nu) = split(x);
+        let r = rotation(eta[3], eta[4], eta[5]);
+        let pos = Vector3::new(eta[0], eta[1], eta[2]);
+        let hs = hydro_state(&self.context(), t, &pos, &r, &nu);
+        self.forces_of(&hs, &r, &nu)
+    }
+
+    fn forces_of(&self, hs: &HydroState, r: &Matrix3<f64>, nu: &Vector6<f64>) -> Vector6<f64> {
+        let crb = c_rb(&self.params.vehicle, nu) * nu;
+        let ca = coriolis_vector(&hs.added_mass, nu);
+        -crb - ca + hs.damping - self.restoring_of(hs, r)
+    }
+
+    /// τ_dist at (t, x) with the given λ (see the module doc for its content).
+    fn disturbance_of(
+        &self,
+        t: f64,
+        pos: &Vector3<f64>,
+        r: &Matrix3<f64>,
+        nu: &Vector6<f64>,
+        lambda: f64,
+    ) -> Vector6<f64> {
+        let p = &self.params;
+        let mut d = Vector6::zeros();
+        if p.synthetic.enabled {
+            d += eq30(t, p.synthetic.scale);
+        }
+        if p.wind.enabled {
+            d += wind::load(&p.wind, nu, r, 1.0 - lambda);
+        }
+        if let (Some(wave), Some(mesh)) = (self.wave.as_ref(), self.mesh.as_ref()) {
+            d += mesh.froude_krylov(wave, pos, r, t, p.environment.rho_water);
+        }
+        d
+    }
+
+    /// Full right-hand side and diagnostics at (t, x) with control τ.
+    pub fn evaluate(&self, t: f64, x: &State, tau: &Vector6<f64>) -> Evaluation {
+        let (eta, nu) = split(x);
+        let r = rotation(eta[3], eta[4], eta[5]);
+        let pos = Vector3::new(eta[0], eta[1], eta[2]);
+        let hs = hydro_state(&self.context(), t, &pos, &r, &nu);
+        let restoring = self.restoring_of(&hs, &r);
+        let crb = c_rb(&self.params.vehicle, &nu) * nu;
+        let ca = coriolis_vector(&hs.added_mass, &nu);
+        let forces = -crb - ca + hs.damping - restoring;
+        let dist = self.disturbance_of(t, &pos, &r, &nu, hs.immersion);
+        let m = self.m_rb + hs.added_mass;
+        let rhs = tau + dist + forces;
+        let nu_dot = match m.cholesky() {
+            Some(ch) => ch.solve(&rhs),
+            None => m
+                .lu()
+                .solve(&rhs)
+                .unwrap_or_else(|| Vector6::repeat(f64::NAN)),
+        };
+        let etad = eta_dot(&eta, &nu);
+        let mut xdot = State::zeros();
+        xdot.fixed_rows_mut::<6>(0).copy_from(&etad);
+        xdot.fixed_rows_mut::<6>(6).copy_from(&nu_dot);
+        let rho_g = self.params.environment.rho_water * self.params.environment.gravity;
+        let buoyancy = rho_g * hs.wetted_volume;
+        let center_of_buoyancy = if hs.wetted_volume > 0.0 {
+            hs.first_moment / hs.wetted_volume
+        } else {
+            Vector3::zeros()
+        };
+        let wave_elevation = self
+            .wave
+            .as_ref()
+            .map_or(0.0, |w| w.elevation(eta[0], eta[1], t));
+        Evaluation {
+            xdot,
+            immersion: hs.immersion,
+            phase: Phase::from_immersion(hs.immersion),
+            disturbance: dist,
+            wave_elevation,
+            mass_matrix: m,
+            added_mass: hs.added_mass,
+            generalized_forces: forces,
+            restoring,
+            damping: hs.damping,
+            buoyancy,
+            center_of_buoyancy,
+        }
+    }
+
+    /// ẋ only (the integrator's right-hand side).
+    pub fn rhs(&self, t: f64, x: &State, tau: &Vector6<f64>) -> State {
+        self.evaluate(t, x, tau).xdot
+    }
+
+    /// Integrate from `t` to exactly `t + h` with τ held, Dormand-Prince 5(4)
+    /// with the tolerances of `numerics`; no heap allocation. On error `x` is
+    /// left unchanged.
+    pub fn integrate(
+        &self,
+        t: f64,
+        h: f64,
+        x: &mut State,
+        tau: &Vector6<f64>,
+    ) -> Result<StepReport, PhysicsError> {
+        let n = &self.params.numerics;
+        let tol = Tolerances {
+            rtol: n.rtol,
+            atol: n.atol,
+            max_step: n.max_step,
+            max_steps: 1_000_000,
+        };
+        dopri5(|tt, xx| self.rhs(tt, xx, tau), t, h, x, &tol)
+    }
+
+    /// Mechanical energy E = ½ νᵀ(M_RB + M_A)ν − W z_cg + B z_cb, with z_cg and
+    /// z_cb the NED depths of the centres of gravity and buoyancy (B z_cb =
+    /// ρ_w g (z ∇λ + (R S₁)_z)). It is the potential of g(η) only while λ is
+    /// constant (fully submerged or in air), where E is conserved without
+    /// damping, disturbance and τ.
+    pub fn mechanical_energy(&self, t: f64, x: &State) -> f64 {
+        let (eta, nu) = split(x);
+        let r = rotation(eta[3], eta[4], eta[5]);
+        let pos = Vector3::new(eta[0], eta[1], eta[2]);
+        let hs = hydro_state(&self.context(), t, &pos, &r, &nu);
+        let m = self.m_rb + hs.added_mass;
+        let kinetic = 0.5 * nu.dot(&(m * nu));
+        let v = &self.params.vehicle;
+        let e = &self.params.environment;
+        let z_cg = pos.z + (r * r_g(v)).z;
+        let moment_z = pos.z * hs.wetted_volume + (r * hs.first_moment).z;
+        kinetic - v.mass * e.gravity * z_cg + e.rho_water * e.gravity * moment_z
+    }
+}
+
+/// Split x into (η, ν).
+pub fn split(x: &State) -> (Vector6<f64>, Vector6<f64>) {
+    (
+        x.fixed_rows::<6>(0).into_owned(),
+        x.fixed_rows::<6>(6).into_owned(),
+    )
+}

@@ -1,0 +1,629 @@
+//! Closed loop, monolithic (plant physics and controller library called
+//! directly, no FMI), in the default scenario of SPEC 6: t ∈ [0, 2.5] s,
+//! 1 ms communication steps, plant initial state from `PlantParams::default()`,
+//! the eq 30 loads on in the plant, the paper's controller (k₁ = k₂ = 10,
+//! c = 50) on a nominal model equal to the plant.
+//!
+//! The loop is the one an FMI Gauss–Seidel master runs: at t_k the controller
+//! commits the sample x(t_k) and returns τ_k, which the plant holds over
+//! [t_k, t_k + h]. The Jacobi variant feeds the plant τ_{k−1} instead.
+//!
+//! Run with `cargo test --release --test closed_loop_default -- --nocapture
+//! --test-threads 1` to see the measured tables.
+use nalgebra::{Vector4, Vector6};
+use std::f64::consts::PI;
+use uaav::control::observer::EstimateLevel;
+use uaav::control::{
+    AlphaDotMode, ControlOutput, Controller, ControllerParams, ObserverOrder, ReferenceSample,
+};
+use uaav::physics::{Plant, PlantParams, State};
+
+const H: f64 = 1e-3;
+const T_END: f64 = 2.5;
+
+#[derive(Clone, Copy, PartialEq, Debug)]
+enum Scheme {
+    GaussSeidel,
+    Jacobi,
+}
+
+/// One closed-loop run, sampled at the communication points.
+struct Run {
+    t: Vec<f64>,
+    x: Vec<State>,
+    out: Vec<ControlOutput>,
+    /// Disturbance the plant applied at t_k (its `disturbance` output), [X Y Z K M N].
+    dist: Vec<Vector6<f64>>,
+    /// Immersion λ at t_k.
+    lambda: Vec<f64>,
+}
+
+fn simulate_with(pp: PlantParams, mut ctrl: Controller, scheme: Scheme) -> Run {
+    let plant = Plant::new(pp).unwrap();
+    let mut x = plant.initial_state();
+    let n = (T_END / H).round() as usize;
+    let ext = ReferenceSample::default();
+    let mut run = Run {
+        t: vec![],
+        x: vec![],
+        out: vec![],
+        dist: vec![],
+        lambda: vec![],
+    };
+    let mut tau_prev = Vector6::zeros();
+    for k in 0..=n {
+        let t = k as f64 * H;
+        let out = ctrl.commit(t, &x, &ext).unwrap();
+        let ev = plant.evaluate(t, &x, &out.tau);
+        run.t.push(t);
+        run.x.push(x);
+        run.out.push(out);
+        run.dist.push(ev.disturbance);
+        run.lambda.push(ev.immersion);
+        if k == n {
+            break;
+        }
+        let tau = match scheme {
+            Scheme::GaussSeidel => out.tau,
+            // Jacobi: the plant still holds the control read at the previous point.
+            Scheme::Jacobi => {
+                if k == 0 {
+                    out.tau
+                } else {
+                    tau_prev
+                }
+            }
+        };
+        tau_prev = out.tau;
+        plant.integrate(t, H, &mut x, &tau).unwrap();
+    }
+    run
+}
+
+fn simulate(pp: PlantParams, cp: ControllerParams, scheme: Scheme) -> Run {
+    simulate_with(pp, Controller::new(cp).unwrap(), scheme)
+}
+
+fn params(order: ObserverOrder, mode: AlphaDotMode) -> ControllerParams {
+    let mut cp = ControllerParams::default();
+    cp.observer.order = order;
+    cp.alpha_dot = mode;
+    cp
+}
+
+/// Max and RMS of |e_i| over t ≥ t0 for the four components of e₁.
+fn error_stats(r: &Run, t0: f64) -> ([f64; 4], [f64; 4]) {
+    let mut max = [0.0f64; 4];
+    let mut sq = [0.0f64; 4];
+    let mut n = 0usize;
+    for (k, o) in r.out.iter().enumerate() {
+        if r.t[k] < t0 - 1e-12 {
+            continue;
+        }
+        n += 1;
+        for i in 0..4 {
+            max[i] = max[i].max(o.error[i].abs());
+            sq[i] += o.error[i] * o.error[i];
+        }
+    }
+    let rms = sq.map(|s| (s / n as f64).sqrt());
+    (max, rms)
+}
+
+/// Nose out (first λ < 1) and fully out (first λ = 0), s.
+fn phase_times(r: &Run) -> (f64, f64) {
+    let nose = r.t[r
+        .lambda
+        .iter()
+        .position(|&l| l < 1.0)
+        .expect("never breaks the surface")];
+    let out = r.t[r
+        .lambda
+        .iter()
+        .position(|&l| l <= 0.0)
+        .expect("never fully out")];
+    (nose, out)
+}
+
+// ---------------------------------------------------------------------------
+// Observer error theory for the eq 30 loads.
+
+/// The channels the observer is judged on: name, index in d̂ (4-vector), index
+/// in the plant disturbance (6-vector), and eq 30 as Σ A sin(ωt + φ).
+struct Channel {
+    name: &'static str,
+    i4: usize,
+    i6: usize,
+    terms: [(f64, f64, f64); 2],
+}
+
+const CHANNELS: [Channel; 4] = [
+    // X = 5 sin(2πt) + 2.5 cos(πt)
+    Channel {
+        name: "X",
+        i4: 0,
+        i6: 0,
+        terms: [(5.0, 2.0 * PI, 0.0), (2.5, PI, PI / 2.0)],
+    },
+    // Y = 2.5 cos(2πt) + 0.5 sin(πt)
+    Channel {
+        name: "Y",
+        i4: 1,
+        i6: 1,
+        terms: [(2.5, 2.0 * PI, PI / 2.0), (0.5, PI, 0.0)],
+    },
+    // Z = 0.04 sin(3πt) + 0.02 cos(0.5πt)
+    Channel {
+        name: "Z",
+        i4: 2,
+        i6: 2,
+        terms: [(0.04, 3.0 * PI, 0.0), (0.02, 0.5 * PI, PI / 2.0)],
+    },
+    // M = 1.5 sin(πt) + 0.25 cos(0.5πt)
+    Channel {
+        name: "M",
+        i4: 3,
+        i6: 4,
+        terms: [(1.5, PI, 0.0), (0.25, 0.5 * PI, PI / 2.0)],
+    },
+];
+
+/// Steady-state error d̂ − d of a linear observer on one sinusoid
+/// A sin(ωt + φ): the error transfer function is G₁(s) = −s/(s + c) (first
+/// order, |G₁| = ω/√(c² + ω²)) or G₂(s) = −s²/(s + c)² (second order, both
+/// poles at c, |G₂| = ω²/(c² + ω²)). Returns (|G|, arg G).
+fn error_gain(order: ObserverOrder, omega: f64, c: f64) -> (f64, f64) {
+    let lag = (omega / c).atan();
+    match order {
+        ObserverOrder::First => (omega / (c * c + omega * omega).sqrt(), -PI / 2.0 - lag),
+        ObserverOrder::Second => (omega * omega / (c * c + omega * omega), PI - 2.0 * lag),
+        ObserverOrder::Off => (1.0, PI),
+    }
+}
+
+/// Predicted steady-state error of a channel at time t: the superposition of
+/// the two lagged sinusoids, Σ A|G(iω)| sin(ωt + φ + arg G(iω)).
+fn predicted_error(ch: &Channel, order: ObserverOrder, c: f64, t: f64) -> f64 {
+    ch.terms
+        .iter()
+        .map(|&(a, w, ph)| {
+            let (g, arg) = error_gain(order, w, c);
+            a * g * (w * t + ph + arg).sin()
+        })
+        .sum()
+}
+
+/// Upper bound of the steady-state error amplitude: Σ A|G(iω)|.
+fn predicted_bound(ch: &Channel, order: ObserverOrder, c: f64) -> f64 {
+    ch.terms
+        .iter()
+        .map(|&(a, w, _)| a * error_gain(order, w, c).0)
+        .sum()
+}
+
+/// Observer figures of one channel in one run.
+#[derive(Debug, Clone, Copy)]
+struct ObserverFigures {
+    /// max |d| over the run.
+    max_d: f64,
+    /// Settle time: the first sample from which on |d̂ − d| stays below the
+    /// predicted steady-state bound Σ A|G| plus 1% of max |d|.
+    settle: f64,
+    /// max_{t ≥ settle} |d̂ − d| / max |d|.
+    rel_after_settle: f64,
+    /// max_{t ≥ 0.05 s} |d̂ − d| / max |d| (the paper's "after 0.05 s").
+    rel_after_50ms: f64,
+    /// Measured steady-state amplitude max_{t ∈ [0.5, 2.5]} |d̂ − d|.
+    ss_measured: f64,
+    /// Predicted steady-state amplitude max_{t ∈ [0.5, 2.5]} |e_pred(t)|.
+    ss_predicted: f64,
+    /// Measured and predicted amplitudes over the single-medium windows only
+    /// (submerged [0.5, 0.85] s and in air [1.85, 2.5] s, where M₄ is constant).
+    ss_single_medium: (f64, f64),
+}
+
+fn observer_figures(r: &Run, ch: &Channel, order: ObserverOrder, c: f64) -> ObserverFigures {
+    let err: Vec<f64> = r
+        .out
+        .iter()
+        .zip(&r.dist)
+        .map(|(o, d)| o.disturbance_estimate[ch.i4] - d[ch.i6])
+        .collect();
+    let max_d = r.dist.iter().map(|d| d[ch.i6].abs()).fold(0.0, f64::max);
+    let bound = predicted_bound(ch, order, c) + 0.01 * max_d;
+    let last_bad = err.iter().rposition(|e| e.abs() > bound);
+    let settle = last_bad.map_or(0.0, |k| r.t[(k + 1).min(r.t.len() - 1)]);
+    let max_after = |t0: f64| {
+        err.iter()
+            .zip(&r.t)
+            .filter(|(_, &t)| t >= t0 - 1e-12)
+            .map(|(e, _)| e.abs())
+            .fold(0.0, f64::max)
+    };
+    let ss_predicted =
+        r.t.iter()
+            .filter(|&&t| t >= 0.5)
+            .map(|&t| predicted_error(ch, order, c, t).abs())
+            .fold(0.0, f64::max);
+    let single = |t: f64| (0.5..=0.85).contains(&t) || (1.85..=2.5).contains(&t);
+    let ss_single_medium = (
+        err.iter()
+            .zip(&r.t)
+            .filter(|(_, &t)| single(t))
+            .map(|(e, _)| e.abs())
+            .fold(0.0, f64::max),
+        r.t.iter()
+            .filter(|&&t| single(t))
+            .map(|&t| predicted_error(ch, order, c, t).abs())
+            .fold(0.0, f64::max),
+    );
+    ObserverFigures {
+        ss_single_medium,
+        max_d,
+        settle,
+        rel_after_settle: max_after(settle) / max_d,
+        rel_after_50ms: max_after(0.05) / max_d,
+        ss_measured: max_after(0.5),
+        ss_predicted,
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Tracking and phases.
+
+/// Default scenario, paper's controller (first-order NDO, analytic α̇₁):
+/// after 0.5 s |e_x|, |e_z| < 0.05 m and |e_θ| < 0.02 rad; the phase
+/// timings of figure 5a, nose out (first λ < 1) at 0.9 ± 0.1 s and fully out
+/// (first λ = 0) at 1.8 ± 0.1 s.
+#[test]
+fn default_scenario_tracks_and_exits_on_time() {
+    for order in [ObserverOrder::First, ObserverOrder::Second] {
+        let r = simulate(
+            PlantParams::default(),
+            params(order, AlphaDotMode::Analytic),
+            Scheme::GaussSeidel,
+        );
+        let (max, rms) = error_stats(&r, 0.5);
+        let (max_all, rms_all) = error_stats(&r, 0.0);
+        println!(
+            "observer order {}: tracking error after 0.5 s (whole run in brackets)",
+            order.code()
+        );
+        for (i, n) in ["x [m]", "y [m]", "z [m]", "theta [rad]"]
+            .iter()
+            .enumerate()
+        {
+            println!(
+                "  e_{n:<12} max {:.2e} ({:.2e})  rms {:.2e} ({:.2e})",
+                max[i], max_all[i], rms[i], rms_all[i]
+            );
+        }
+        assert!(
+            max[0] < 0.05 && max[2] < 0.05 && max[3] < 0.02,
+            "tracking bound violated: {max:?}"
+        );
+        assert!(max[1] < 0.05, "sway not regulated: {}", max[1]);
+        let (nose, out) = phase_times(&r);
+        println!(
+            "  nose out (lambda < 1 first) {nose:.3} s, fully out (lambda = 0 first) {out:.3} s"
+        );
+        assert!((nose - 0.9).abs() <= 0.1, "nose out at {nose}");
+        assert!((out - 1.8).abs() <= 0.1, "fully out at {out}");
+        // The errors converge: the first samples carry the initial mismatch.
+        let v0 = r.out[0].lyapunov;
+        let v_end = r.out.last().unwrap().lyapunov;
+        assert!(v_end < 1e-3 * v0, "V2 from {v0} to {v_end}");
+        // The roll/yaw regulator keeps the vehicle in the longitudinal plane.
+        let worst_phi_psi =
+            r.x.iter()
+                .map(|x| x[3].abs().max(x[5].abs()))
+                .fold(0.0, f64::max);
+        println!("  max |phi|, |psi| = {worst_phi_psi:.2e} rad");
+        assert!(worst_phi_psi < 0.01);
+    }
+}
+
+/// Command-filter mode (eq 28) also tracks. Looser bounds than the analytic
+/// law, since α̇₁^f lags α̇₁ by the filter (ω_n = 100 rad/s, ζ = 1): after
+/// 0.5 s |e_x|, |e_z| < 0.05 m and |e_θ| < 0.02 rad still, and over the whole
+/// run |e_x|, |e_z| < 0.1 m.
+#[test]
+fn command_filter_mode_tracks() {
+    for order in [ObserverOrder::First, ObserverOrder::Second] {
+        let r = simulate(
+            PlantParams::default(),
+            params(order, AlphaDotMode::CommandFilter),
+            Scheme::GaussSeidel,
+        );
+        let (max, rms) = error_stats(&r, 0.5);
+        let (max_all, _) = error_stats(&r, 0.0);
+        println!(
+            "command filter, order {}: after 0.5 s max |e| = {:.2e} {:.2e} {:.2e} {:.2e}, rms {:.2e} {:.2e} {:.2e} {:.2e}; whole run max x {:.2e} z {:.2e}",
+            order.code(), max[0], max[1], max[2], max[3], rms[0], rms[1], rms[2], rms[3], max_all[0], max_all[2]
+        );
+        assert!(max[0] < 0.05 && max[2] < 0.05 && max[3] < 0.02, "{max:?}");
+        assert!(max_all[0] < 0.1 && max_all[2] < 0.1, "{max_all:?}");
+        let v_end = r.out.last().unwrap().lyapunov;
+        assert!(v_end < 1e-3 * r.out[0].lyapunov);
+    }
+}
+
+/// A Jacobi master gives the plant the control of the previous communication
+/// point (one-step delay). The loop must still track: same bounds as the
+/// Gauss–Seidel run after 0.5 s.
+#[test]
+fn jacobi_one_step_delay_still_tracks() {
+    for order in [ObserverOrder::First, ObserverOrder::Second] {
+        let r = simulate(
+            PlantParams::default(),
+            params(order, AlphaDotMode::Analytic),
+            Scheme::Jacobi,
+        );
+        let (max, rms) = error_stats(&r, 0.5);
+        println!(
+            "Jacobi, order {}: after 0.5 s max |e| = {:.2e} {:.2e} {:.2e} {:.2e}, rms {:.2e} {:.2e} {:.2e} {:.2e}",
+            order.code(), max[0], max[1], max[2], max[3], rms[0], rms[1], rms[2], rms[3]
+        );
+        assert!(max[0] < 0.05 && max[2] < 0.05 && max[3] < 0.02, "{max:?}");
+        let (nose, out) = phase_times(&r);
+        assert!(
+            (nose - 0.9).abs() <= 0.1 && (out - 1.8).abs() <= 0.1,
+            "{nose} {out}"
+        );
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Lyapunov function (eq 19, 22).
+
+/// Run with d = 0 (plant synthetic load off), analytic α̇₁, the default
+/// observer; returns (V₂(t_k), V̇₂ of eq 22 at t_k = −k₁|e₁|² − k₂|e₂|²).
+fn lyapunov_run(flipped: bool) -> (Vec<f64>, Vec<f64>) {
+    let mut pp = PlantParams::default();
+    pp.synthetic.enabled = false;
+    let cp = ControllerParams::default();
+    let (k1, k2) = (cp.gains.k1, cp.gains.k2);
+    let mut ctrl = Controller::new(cp).unwrap();
+    if flipped {
+        ctrl.flip_coupling_sign_for_test();
+    }
+    let r = simulate_with(pp, ctrl, Scheme::GaussSeidel);
+    let v: Vec<f64> = r.out.iter().map(|o| o.lyapunov).collect();
+    let vdot = r
+        .out
+        .iter()
+        .map(|o| {
+            let e1 = o.error.norm_squared();
+            let e2 = 2.0 * o.lyapunov - e1;
+            -k1 * e1 - k2 * e2
+        })
+        .collect();
+    (v, vdot)
+}
+
+/// The two properties asserted on V₂, with K̃ = 2 min(k₁, k₂) = 20/s (eq 22
+/// with d = d̂ = 0 gives V̇₂ = −k₁|e₁|² − k₂|e₂|² ≤ −K̃V₂):
+///
+/// (a) envelope: V₂(t_k) ≤ V₂(0) e^{−K̃ t_k} + δ at every sample, with
+///     δ = 1e-4 the residual set of the sampled loop (zero-order hold of τ
+///     over 1 ms; V₂ settles around 1e-6 … 3e-5, V₂(0) ≈ 0.41);
+/// (b) rate: while V₂ > 1e-2 V₂(0), the sampled decrease (V₂,k+1 − V₂,k)/h
+///     equals the trapezoid mean of eq 22's V̇₂ within 4%.
+///
+/// Returns (worst envelope excess max_k (V₂,k − V₂(0)e^{−K̃t_k}), worst
+/// relative rate gap).
+fn lyapunov_figures(v: &[f64], vdot: &[f64]) -> (f64, f64) {
+    let v0 = v[0];
+    let excess = v
+        .iter()
+        .enumerate()
+        .map(|(k, &vk)| vk - v0 * (-20.0 * k as f64 * H).exp())
+        .fold(f64::MIN, f64::max);
+    let mut gap: f64 = 0.0;
+    for k in 0..v.len() - 1 {
+        if v[k] > 1e-2 * v0 {
+            let num = (v[k + 1] - v[k]) / H;
+            let th = 0.5 * (vdot[k] + vdot[k + 1]);
+            gap = gap.max((num - th).abs() / th.abs());
+        }
+    }
+    (excess, gap)
+}
+
+const LYAP_DELTA: f64 = 1e-4;
+const LYAP_RATE_TOL: f64 = 0.04;
+
+#[test]
+fn lyapunov_decreases_without_disturbance() {
+    let (v, vdot) = lyapunov_run(false);
+    let (excess, gap) = lyapunov_figures(&v, &vdot);
+    println!("V2(0) = {:.3e}, V2(2.5 s) = {:.3e}; worst excess over V2(0)e^(-20t): {excess:.2e} (allowed {LYAP_DELTA:.0e}); worst rate gap {:.2}% (allowed {:.0}%)", v[0], v.last().unwrap(), gap * 100.0, LYAP_RATE_TOL * 100.0);
+    assert!(excess <= LYAP_DELTA, "envelope violated by {excess}");
+    assert!(gap <= LYAP_RATE_TOL, "eq 22 rate violated: {gap}");
+}
+
+/// The same assertions fail with the coupling sign of eq 21 (+f₁ᵀe₁ instead
+/// of −f₁ᵀe₁, SPEC 8.4): V̇₂ then carries +2e₁ᵀf₁e₂, which is not sign
+/// definite.
+#[test]
+fn lyapunov_property_fails_with_flipped_coupling() {
+    let (v, vdot) = lyapunov_run(true);
+    let (excess, gap) = lyapunov_figures(&v, &vdot);
+    println!(
+        "flipped coupling: worst excess {excess:.2e}, worst rate gap {:.2}%",
+        gap * 100.0
+    );
+    assert!(
+        excess > LYAP_DELTA,
+        "flipped law unexpectedly satisfies the envelope ({excess})"
+    );
+    assert!(
+        gap > LYAP_RATE_TOL,
+        "flipped law unexpectedly satisfies the eq 22 rate ({gap})"
+    );
+}
+
+// ---------------------------------------------------------------------------
+// Observer.
+
+/// With d = 0 (synthetic load off) the estimate stays near zero through the
+/// whole exit, the air phase's large commanded accelerations included:
+/// |d̂_X|, |d̂_Y|, |d̂_Z| < 0.1 N and |d̂_M| < 0.05 N·m at every sample, both
+/// orders. (The naive "hold x₂, integrate χ" discretization leaves
+/// (c h/2)·M a ≈ tens of newtons here.)
+#[test]
+fn observer_estimate_stays_near_zero_without_disturbance() {
+    for order in [ObserverOrder::First, ObserverOrder::Second] {
+        let mut pp = PlantParams::default();
+        pp.synthetic.enabled = false;
+        let r = simulate(
+            pp,
+            params(order, AlphaDotMode::Analytic),
+            Scheme::GaussSeidel,
+        );
+        let mut worst = [0.0f64; 4];
+        for o in &r.out {
+            for (i, w) in worst.iter_mut().enumerate() {
+                *w = w.max(o.disturbance_estimate[i].abs());
+            }
+        }
+        println!(
+            "d = 0, order {}: max |d_hat| X {:.2e} N, Y {:.2e} N, Z {:.2e} N, M {:.2e} N.m",
+            order.code(),
+            worst[0],
+            worst[1],
+            worst[2],
+            worst[3]
+        );
+        assert!(
+            worst[0] < 0.1 && worst[1] < 0.1 && worst[2] < 0.1,
+            "{worst:?}"
+        );
+        assert!(worst[3] < 0.05, "{worst:?}");
+    }
+}
+
+fn observer_table_level(level: EstimateLevel) -> [[ObserverFigures; 4]; 2] {
+    let c = ControllerParams::default().observer.c;
+    let mut table = [[None; 4]; 2];
+    for (j, order) in [ObserverOrder::First, ObserverOrder::Second]
+        .into_iter()
+        .enumerate()
+    {
+        let mut cp = params(order, AlphaDotMode::Analytic);
+        cp.observer.level = level;
+        let r = simulate(PlantParams::default(), cp, Scheme::GaussSeidel);
+        for (i, ch) in CHANNELS.iter().enumerate() {
+            table[j][i] = Some(observer_figures(&r, ch, order, c));
+        }
+    }
+    table.map(|row| row.map(|f| f.unwrap()))
+}
+
+fn observer_table() -> [[ObserverFigures; 4]; 2] {
+    observer_table_level(EstimateLevel::Acceleration)
+}
+
+/// With the eq 30 loads, for both observer levels (`observer.level` 0, the
+/// paper's acceleration-level NDO, the default; 1, force level):
+/// - the first-order steady-state error amplitude (max over [0.5, 2.5] s of
+///   |d̂ − d|) agrees within 10% with the prediction (max over the same
+///   samples of the superposition of the two lagged sinusoids of the channel,
+///   A_i ω_i/√(c² + ω_i²) with phase −π/2 − atan(ω_i/c)) on X and Y, and on M
+///   at force level. At acceleration level M is compared over the
+///   single-medium windows (submerged [0.5, 0.85] s, air [1.85, 2.5] s): while
+///   the vehicle crosses the surface, d̂ = M₄d̂_a carries the extra lag
+///   (1/c)Ṁ₄M₄⁻¹d (pitch inertia 40 → 16 kg·m² in 0.9 s), about 0.015 N·m
+///   here, which is printed;
+/// - the first-order estimate settles (stays below its steady-state bound
+///   Σ A_i ω_i/√(c² + ω_i²) plus 1% of max |d|) within 0.05 s of the start;
+/// - the second-order steady-state error is at least 5× smaller at the same c
+///   on X, Y and M, and its error after its own settle time (same definition,
+///   with its bound Σ A_i ω_i²/(c² + ω_i²)) is below 3% of max |d|.
+#[test]
+fn observer_error_matches_theory_and_order_two_beats_three_percent() {
+    for level in [EstimateLevel::Acceleration, EstimateLevel::Force] {
+        let table = observer_table_level(level);
+        println!("observer.level = {} ({level:?})", level.code());
+        println!("channel | max|d|  | order 1: settle, rel err after settle, after 0.05 s, ss meas/pred (single medium) | order 2: settle, rel err after settle, after 0.05 s, ss meas/pred");
+        for (i, ch) in CHANNELS.iter().enumerate() {
+            let (a, b) = (table[0][i], table[1][i]);
+            println!(
+                "{:>7} | {:6.3} | {:.3} s, {:5.2}%, {:6.2}%, {:.4}/{:.4} ({:.4}/{:.4}) | {:.3} s, {:5.2}%, {:6.2}%, {:.4}/{:.4}",
+                ch.name,
+                a.max_d,
+                a.settle,
+                100.0 * a.rel_after_settle,
+                100.0 * a.rel_after_50ms,
+                a.ss_measured,
+                a.ss_predicted,
+                a.ss_single_medium.0,
+                a.ss_single_medium.1,
+                b.settle,
+                100.0 * b.rel_after_settle,
+                100.0 * b.rel_after_50ms,
+                b.ss_measured,
+                b.ss_predicted
+            );
+        }
+        for (i, ch) in CHANNELS.iter().enumerate() {
+            if ch.name == "Z" {
+                continue; // 0.06 N peak: reported, not asserted (SPEC 4).
+            }
+            let (a, b) = (table[0][i], table[1][i]);
+            let (meas, pred) = if ch.name == "M" && level == EstimateLevel::Acceleration {
+                a.ss_single_medium
+            } else {
+                (a.ss_measured, a.ss_predicted)
+            };
+            assert!(
+                (meas / pred - 1.0).abs() < 0.10,
+                "{} ({level:?}): first-order error {meas} vs theory {pred}",
+                ch.name
+            );
+            assert!(
+                a.settle <= 0.05,
+                "{}: first order settles at {}",
+                ch.name,
+                a.settle
+            );
+            assert!(
+                a.ss_measured >= 5.0 * b.ss_measured,
+                "{}: order 2 not 5x better ({} vs {})",
+                ch.name,
+                b.ss_measured,
+                a.ss_measured
+            );
+            assert!(
+                b.rel_after_settle < 0.03,
+                "{}: order 2 relative error {}",
+                ch.name,
+                b.rel_after_settle
+            );
+        }
+    }
+}
+
+/// The observer's per-channel table for the FMU tests and the README: the
+/// relative error of each order is reported, and the first order is about
+/// what the lag formula says (X ≈ 11%, Y ≈ 11%, M ≈ 6%).
+#[test]
+fn first_order_relative_error_is_the_lag_formula() {
+    let table = observer_table();
+    for (i, ch) in CHANNELS.iter().enumerate() {
+        if ch.name == "Z" {
+            continue;
+        }
+        let a = table[0][i];
+        let predicted = predicted_bound(ch, ObserverOrder::First, 50.0) / a.max_d;
+        println!(
+            "{}: first-order relative error {:.2}% (bound formula {:.2}%)",
+            ch.name,
+            100.0 * a.rel_after_settle,
+            100.0 * predicted
+        );
+        assert!(a.rel_after_settle <= predicted + 0.011);
+        assert!(a.rel_after_settle >= 0.5 * predicted);
+    }
+    let _ = Vector4::<f64>::zeros();
+}

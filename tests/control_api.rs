@@ -1,0 +1,175 @@
+//! The controller's sampled interface, parameters and state handling (SPEC 4):
+//! direct feedthrough without side effects, commit semantics, validation with
+//! FMI-style field names, clone/serde, external reference, output limits.
+use nalgebra::Vector6;
+use serde::{de::DeserializeOwned, Serialize};
+use uaav::control::{
+    Controller, ControllerParams, ObserverOrder, Reference, ReferenceMode, ReferenceSample,
+};
+use uaav::physics::{Plant, PlantParams, State};
+
+fn default_state() -> State {
+    Plant::new(PlantParams::default()).unwrap().initial_state()
+}
+
+/// Advance a plant one step with τ held.
+fn step(plant: &Plant, t: f64, x: &mut State, tau: &Vector6<f64>) {
+    plant.integrate(t, 1e-3, x, tau).unwrap();
+}
+
+#[test]
+fn output_is_pure_and_commit_advances_once() {
+    let plant = Plant::new(PlantParams::default()).unwrap();
+    let mut cp = ControllerParams::default();
+    cp.observer.order = ObserverOrder::Second;
+    let mut ctrl = Controller::new(cp).unwrap();
+    let ext = ReferenceSample::default();
+    let mut x = plant.initial_state();
+    let mut t = 0.0;
+    for k in 0..50 {
+        let a = ctrl.output(t, &x, &ext);
+        let b = ctrl.output(t, &x, &ext);
+        assert_eq!(a, b, "output() changed the controller at step {k}");
+        // A perturbed input, as after another fmi2SetReal, then the real one again.
+        let mut xp = x;
+        xp[8] += 0.3;
+        let _ = ctrl.output(t, &xp, &ext);
+        let c = ctrl.commit(t, &x, &ext).unwrap();
+        assert_eq!(a, c, "commit() returned another output than output()");
+        // After the commit, recomputing at the committed time gives the same output.
+        assert_eq!(ctrl.output(t, &x, &ext), c);
+        step(&plant, t, &mut x, &c.tau);
+        t = (k + 1) as f64 * 1e-3;
+    }
+}
+
+#[test]
+fn commit_refuses_time_reversal_and_non_finite_inputs() {
+    let mut ctrl = Controller::new(ControllerParams::default()).unwrap();
+    let ext = ReferenceSample::default();
+    let x = default_state();
+    ctrl.commit(0.1, &x, &ext).unwrap();
+    let before = ctrl.committed().copied();
+    assert!(ctrl.commit(0.05, &x, &ext).is_err());
+    let mut bad = x;
+    bad[4] = f64::NAN;
+    assert!(ctrl.commit(0.2, &bad, &ext).is_err());
+    assert!(ctrl.commit(f64::INFINITY, &x, &ext).is_err());
+    assert_eq!(
+        ctrl.committed().copied(),
+        before,
+        "a refused sample changed the state"
+    );
+}
+
+#[test]
+fn clone_continues_identically() {
+    fn assert_serde<T: Serialize + DeserializeOwned + Clone>() {}
+    assert_serde::<Controller>();
+    assert_serde::<ControllerParams>();
+
+    let plant = Plant::new(PlantParams::default()).unwrap();
+    let mut cp = ControllerParams::default();
+    cp.alpha_dot = uaav::control::AlphaDotMode::CommandFilter;
+    let mut a = Controller::new(cp).unwrap();
+    let ext = ReferenceSample::default();
+    let mut x = plant.initial_state();
+    for k in 0..30 {
+        let t = k as f64 * 1e-3;
+        let o = a.commit(t, &x, &ext).unwrap();
+        step(&plant, t, &mut x, &o.tau);
+    }
+    let mut b = a.clone();
+    let mut xb = x;
+    for k in 30..60 {
+        let t = k as f64 * 1e-3;
+        let oa = a.commit(t, &x, &ext).unwrap();
+        let ob = b.commit(t, &xb, &ext).unwrap();
+        assert_eq!(oa, ob);
+        step(&plant, t, &mut x, &oa.tau);
+        step(&plant, t, &mut xb, &ob.tau);
+    }
+}
+
+#[test]
+fn validation_names_the_field() {
+    let cases: Vec<(&str, Box<dyn Fn(&mut ControllerParams)>)> = vec![
+        ("controller.k1", Box::new(|p| p.gains.k1 = -1.0)),
+        ("controller.k2", Box::new(|p| p.gains.k2 = 0.4)),
+        ("controller.k2", Box::new(|p| p.gains.k2 = f64::NAN)),
+        ("observer.c", Box::new(|p| p.observer.c = 0.0)),
+        ("filter.omega", Box::new(|p| p.filter.omega = f64::INFINITY)),
+        ("filter.zeta", Box::new(|p| p.filter.zeta = -0.5)),
+        ("rollYaw.kpPhi", Box::new(|p| p.roll_yaw.kp_phi = -1.0)),
+        ("rollYaw.kdPsi", Box::new(|p| p.roll_yaw.kd_psi = f64::NAN)),
+        (
+            "limits.M",
+            Box::new(|p| {
+                p.limits.enabled = true;
+                p.limits.max[4] = 0.0
+            }),
+        ),
+        (
+            "reference.thetaD",
+            Box::new(|p| p.reference.theta_d = f64::NAN),
+        ),
+        ("vehicle.mass", Box::new(|p| p.nominal.vehicle.mass = -3.0)),
+    ];
+    for (field, f) in cases {
+        let mut p = ControllerParams::default();
+        f(&mut p);
+        let e = p.validate().expect_err(field);
+        assert_eq!(e.field, field, "{e}");
+        assert!(Controller::new(p).is_err());
+    }
+    assert!(ControllerParams::default().validate().is_ok());
+    assert_eq!(
+        ControllerParams::observer_order_from_code(3)
+            .unwrap_err()
+            .field,
+        "observer.order"
+    );
+    assert_eq!(
+        ControllerParams::observer_order_from_code(2).unwrap(),
+        ObserverOrder::Second
+    );
+}
+
+#[test]
+fn external_reference_equal_to_eq31_gives_the_same_control() {
+    let plant = Plant::new(PlantParams::default()).unwrap();
+    let mut cp = ControllerParams::default();
+    let mut builtin = Controller::new(cp.clone()).unwrap();
+    cp.reference.mode = ReferenceMode::External;
+    let mut external = Controller::new(cp).unwrap();
+    let mut x = plant.initial_state();
+    for k in 0..40 {
+        let t = k as f64 * 1e-3;
+        let ext = Reference::eq31(t, 0.698);
+        let a = builtin.commit(t, &x, &ReferenceSample::default()).unwrap();
+        let b = external.commit(t, &x, &ext).unwrap();
+        assert_eq!(a, b);
+        step(&plant, t, &mut x, &a.tau);
+    }
+}
+
+#[test]
+fn output_limits_clamp_every_channel() {
+    let mut cp = ControllerParams::default();
+    cp.limits.enabled = true;
+    cp.limits.max = Vector6::new(50.0, 50.0, 50.0, 1.0, 20.0, 1.0);
+    let ctrl = Controller::new(cp.clone()).unwrap();
+    let mut x = default_state();
+    x[3] = 0.3; // roll, so that K is large
+    x[5] = -0.3;
+    let o = ctrl.output(0.0, &x, &ReferenceSample::default());
+    for i in 0..6 {
+        assert!(
+            o.tau[i].abs() <= cp.limits.max[i] + 1e-12,
+            "channel {i}: {}",
+            o.tau[i]
+        );
+    }
+    // At t = 0 the unlimited law asks for hundreds of newtons in heave.
+    assert_eq!(o.tau[2].abs(), 50.0);
+}

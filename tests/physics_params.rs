@@ -1,0 +1,83 @@
+//! Parameter validation (SPEC 5: invalid values rejected with the field name)
+//! and serde round trip.
+use uaav::physics::{Plant, PlantParams};
+
+#[test]
+fn default_validates() {
+    let p = PlantParams::default();
+    p.validate().unwrap();
+    assert!(p.synthetic.enabled && p.synthetic.scale == 1.0);
+    assert!(!p.wind.enabled && !p.waves.enabled);
+    assert_eq!(p.initial.eta[2], 2.0);
+    assert_eq!(p.initial.eta[4], 0.698);
+    assert_eq!(p.initial.nu[0], 0.169);
+    assert_eq!(p.initial.nu[2], 0.1333);
+    Plant::new(p).unwrap();
+}
+
+fn rejected(f: impl FnOnce(&mut PlantParams)) -> &'static str {
+    let mut p = PlantParams::default();
+    f(&mut p);
+    let e = p.validate().expect_err("should be rejected");
+    assert!(!e.message.is_empty());
+    assert_eq!(Plant::new(p).unwrap_err().field, e.field);
+    e.field
+}
+
+#[test]
+fn invalid_values_rejected_with_field_name() {
+    assert_eq!(rejected(|p| p.vehicle.mass = -1.0), "vehicle.mass");
+    assert_eq!(rejected(|p| p.vehicle.mass = f64::NAN), "vehicle.mass");
+    assert_eq!(rejected(|p| p.vehicle.radius = 0.0), "vehicle.radius");
+    assert_eq!(rejected(|p| p.vehicle.l_u = f64::NAN), "vehicle.lu");
+    assert_eq!(rejected(|p| p.vehicle.i_y = f64::INFINITY), "vehicle.Iy");
+    assert_eq!(rejected(|p| p.vehicle.z_g = f64::NAN), "vehicle.zG");
+    assert_eq!(
+        rejected(|p| p.vehicle.cd_crossflow = -0.1),
+        "vehicle.cdCrossflow"
+    );
+    assert_eq!(
+        rejected(|p| p.environment.rho_water = 0.0),
+        "environment.rhoWater"
+    );
+    assert_eq!(
+        rejected(|p| p.environment.gravity = f64::NAN),
+        "environment.gravity"
+    );
+    assert_eq!(
+        rejected(|p| p.numerics.hull_slices = 0),
+        "numerics.hullSlices"
+    );
+    assert_eq!(rejected(|p| p.numerics.rtol = 0.0), "numerics.rtol");
+    assert_eq!(
+        rejected(|p| p.initial.eta[4] = f64::NAN),
+        "initial.eta.theta"
+    );
+    assert_eq!(rejected(|p| p.initial.nu[0] = f64::NAN), "initial.nu.u");
+    assert_eq!(
+        rejected(|p| p.synthetic.scale = f64::NAN),
+        "synthetic.scale"
+    );
+    assert_eq!(rejected(|p| p.waves.omega = -1.0), "waves.omega");
+    assert_eq!(rejected(|p| p.wind.velocity.x = f64::NAN), "wind.velocity");
+    // Products of inertia that make M_RB indefinite.
+    assert_eq!(rejected(|p| p.vehicle.i_xy = 10.0), "vehicle.Ix");
+}
+
+#[test]
+fn serde_round_trip() {
+    let mut p = PlantParams::default();
+    p.waves.enabled = true;
+    let bytes = bincode::serialize(&p).unwrap();
+    let q: PlantParams = bincode::deserialize(&bytes).unwrap();
+    assert_eq!(p, q);
+    let plant = Plant::new(p).unwrap();
+    let bytes = bincode::serialize(&plant).unwrap();
+    let back: Plant = bincode::deserialize(&bytes).unwrap();
+    let x = plant.initial_state();
+    let tau = nalgebra::Vector6::new(1.0, 2.0, 3.0, 0.1, 0.2, 0.3);
+    assert_eq!(
+        plant.evaluate(0.3, &x, &tau).xdot,
+        back.evaluate(0.3, &x, &tau).xdot
+    );
+}
