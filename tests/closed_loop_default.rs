@@ -10,7 +10,7 @@
 //!
 //! Run with `cargo test --release --test closed_loop_default -- --nocapture
 //! --test-threads 1` to see the measured tables.
-use nalgebra::{Vector4, Vector6};
+use nalgebra::Vector6;
 use std::f64::consts::PI;
 use uaav::control::observer::EstimateLevel;
 use uaav::control::{
@@ -324,7 +324,7 @@ fn default_scenario_tracks_and_exits_on_time() {
 }
 
 /// Command-filter mode (eq 28) also tracks. Looser bounds than the analytic
-/// law, since α̇₁^f lags α̇₁ by the filter (ω_n = 100 rad/s, ζ = 1): after
+/// law, since α̇₁^f lags α̇₁ by the filter (default ω_n = 200 rad/s, ζ = 1: a lag of 2ζ/ω_n = 10 ms): after
 /// 0.5 s |e_x|, |e_z| < 0.05 m and |e_θ| < 0.02 rad still, and over the whole
 /// run |e_x|, |e_z| < 0.1 m.
 #[test]
@@ -625,5 +625,28 @@ fn first_order_relative_error_is_the_lag_formula() {
         assert!(a.rel_after_settle <= predicted + 0.011);
         assert!(a.rel_after_settle >= 0.5 * predicted);
     }
-    let _ = Vector4::<f64>::zeros();
+}
+
+/// A mismatched nominal model (mass, inertia and hull drag 10% too high):
+/// the observer absorbs the model error and the loop still meets the
+/// tracking bounds after 0.5 s.
+#[test]
+fn mismatched_nominal_model_still_tracks() {
+    for order in [ObserverOrder::First, ObserverOrder::Second] {
+        let mut cp = params(order, AlphaDotMode::Analytic);
+        let v = &mut cp.nominal.vehicle;
+        v.mass *= 1.1;
+        v.i_x *= 1.1;
+        v.i_y *= 1.1;
+        v.i_z *= 1.1;
+        v.cd_axial *= 1.1;
+        v.cd_crossflow *= 1.1;
+        let r = simulate(PlantParams::default(), cp, Scheme::GaussSeidel);
+        let (max, rms) = error_stats(&r, 0.5);
+        println!(
+            "mismatched nominal (+10%), order {}: after 0.5 s max |e| = {:.2e} {:.2e} {:.2e} {:.2e}, rms {:.2e} {:.2e} {:.2e} {:.2e}",
+            order.code(), max[0], max[1], max[2], max[3], rms[0], rms[1], rms[2], rms[3]
+        );
+        assert!(max[0] < 0.05 && max[2] < 0.05 && max[3] < 0.02, "{max:?}");
+    }
 }

@@ -69,8 +69,10 @@ fn clone_continues_identically() {
     assert_serde::<ControllerParams>();
 
     let plant = Plant::new(PlantParams::default()).unwrap();
-    let mut cp = ControllerParams::default();
-    cp.alpha_dot = uaav::control::AlphaDotMode::CommandFilter;
+    let cp = ControllerParams {
+        alpha_dot: uaav::control::AlphaDotMode::CommandFilter,
+        ..Default::default()
+    };
     let mut a = Controller::new(cp).unwrap();
     let ext = ReferenceSample::default();
     let mut x = plant.initial_state();
@@ -93,7 +95,8 @@ fn clone_continues_identically() {
 
 #[test]
 fn validation_names_the_field() {
-    let cases: Vec<(&str, Box<dyn Fn(&mut ControllerParams)>)> = vec![
+    type Mutation = Box<dyn Fn(&mut ControllerParams)>;
+    let cases: Vec<(&str, Mutation)> = vec![
         ("controller.k1", Box::new(|p| p.gains.k1 = -1.0)),
         ("controller.k2", Box::new(|p| p.gains.k2 = 0.4)),
         ("controller.k2", Box::new(|p| p.gains.k2 = f64::NAN)),

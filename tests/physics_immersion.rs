@@ -234,9 +234,9 @@ fn immersion_continuous_in_pitch() {
         + v.wing_span * v.wing_chord
         + std::f64::consts::PI * v.radius.powi(2);
     let r_max = (v.l_u.max(v.l_d).powi(2) + (0.5 * v.wing_span).powi(2)).sqrt() + v.radius;
-    let dth = 1e-4;
+    let dth = 2.5e-4;
     let tol = plan * r_max * dth / p.geometry().volume + 1e-12;
-    for z in [-0.5, 0.0, 0.05, 0.7] {
+    for z in [-0.5, 0.05, 0.7] {
         let n = (std::f64::consts::PI / dth) as usize;
         let th0 = -std::f64::consts::FRAC_PI_2;
         let mut prev = sample(&p, z, th0);

@@ -27,8 +27,9 @@ def main() -> None:
 
     target = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target"))
     fmu = target / "fmu" / "UaavPlant.fmu"
-    inputs = np.array([(0.0, args.thrust), (args.stop, args.thrust)],
-                      dtype=[("time", np.float64), ("tau.X", np.float64)])
+    names = ["time"] + ["tau." + c for c in "XYZKMN"]
+    row = [args.thrust, 0.0, 0.0, 0.0, 0.0, 0.0]
+    inputs = np.array([(0.0, *row), (args.stop, *row)], dtype=[(n, np.float64) for n in names])
     res = simulate_fmu(str(fmu), stop_time=args.stop, output_interval=1e-3, input=inputs)
 
     out = pathlib.Path(args.out)

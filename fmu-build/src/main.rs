@@ -46,7 +46,13 @@ fn run() -> Result<(), Box<dyn Error>> {
         .to_path_buf();
     let target = std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
-        .map(|p| if p.is_absolute() { p } else { workspace.join(p) })
+        .map(|p| {
+            if p.is_absolute() {
+                p
+            } else {
+                workspace.join(p)
+            }
+        })
         .unwrap_or_else(|| workspace.join("target"));
 
     let packages: Vec<&str> = FMUS.iter().flat_map(|f| ["-p", f.package]).collect();
@@ -66,7 +72,10 @@ fn run() -> Result<(), Box<dyn Error>> {
     fs::create_dir_all(&md_dir)?;
     for fmu in FMUS {
         let xml = (fmu.model_description)();
-        write_if_changed(&md_dir.join(format!("{}.xml", fmu.model_identifier)), xml.as_bytes())?;
+        write_if_changed(
+            &md_dir.join(format!("{}.xml", fmu.model_identifier)),
+            xml.as_bytes(),
+        )?;
         let lib = target
             .join("release")
             .join(format!("lib{}.so", fmu.package.replace('-', "_")));
@@ -87,12 +96,17 @@ fn pack(id: &str, xml: &str, binary: &[u8], doc: &str) -> zip::result::ZipResult
         .compression_method(CompressionMethod::Deflated)
         .last_modified_time(DateTime::default())
         .unix_permissions(0o644);
-    let dir = file.compression_method(CompressionMethod::Stored).unix_permissions(0o755);
+    let dir = file
+        .compression_method(CompressionMethod::Stored)
+        .unix_permissions(0o755);
     zip.start_file("modelDescription.xml", file)?;
     zip.write_all(xml.as_bytes())?;
     zip.add_directory("binaries/", dir)?;
     zip.add_directory("binaries/linux64/", dir)?;
-    zip.start_file(format!("binaries/linux64/{id}.so"), file.unix_permissions(0o755))?;
+    zip.start_file(
+        format!("binaries/linux64/{id}.so"),
+        file.unix_permissions(0o755),
+    )?;
     zip.write_all(binary)?;
     zip.add_directory("documentation/", dir)?;
     zip.start_file("documentation/index.html", file)?;

@@ -90,9 +90,11 @@ pub struct RollYawParams {
 }
 
 impl Default for RollYawParams {
-    /// Sized on the default vehicle (I_x = 0.25 kg·m², I_z = 16.5 kg·m² dry,
-    /// about 40 kg·m² with added inertia in water): roll ≈ 6 rad/s, ζ ≈ 0.6;
-    /// yaw 3–5 rad/s, ζ 0.4–0.6.
+    /// Sized on the default vehicle (I_x = 0.25 kg·m²; I_z = 16.5 kg·m² dry,
+    /// about 40 kg·m² with the added inertia in water): roll 20 rad/s with
+    /// ζ = 1 in air, stiff enough to hold the roll that a sway force induces
+    /// through m z_G (ṗ ≈ 0.2 rad/s² per 2.5 N of Y with k_p = 0); yaw
+    /// 3–5 rad/s, ζ 0.4–0.6.
     fn default() -> Self {
         RollYawParams {
             kp_phi: 100.0,
@@ -261,7 +263,9 @@ pub struct ControlOutput {
     /// τ = [X Y Z K M N], body frame, N and N·m: [X Y Z M] from eq 21/28,
     /// K and N from the roll/yaw PD, then the optional limits.
     pub tau: Vector6<f64>,
-    /// d̂ = M₄ d̂_a on [X Y Z M], N and N·m (eq 23 at acceleration level, SPEC 8.5).
+    /// d̂ on [X Y Z M], N and N·m: M₄ d̂_a with the acceleration-level
+    /// observer (eq 23 with p = c·x₂, SPEC 8.5), the filtered force itself
+    /// with the force-level one.
     pub disturbance_estimate: Vector4<f64>,
     /// x₁d = [x_d y_d z_d θ_d] (NED z).
     pub reference: Vector4<f64>,

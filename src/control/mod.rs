@@ -3,6 +3,7 @@
 //! (eq 15–22) with analytic or command-filtered α̇₁ (eq 28), the nonlinear
 //! disturbance observer (eq 23–27) at acceleration level and sampled, and a
 //! roll/yaw PD regulator. See docs/controller.md.
+#![deny(missing_docs)]
 //!
 //! - [`reference`]: eq 31 (heights → NED) or an external reference.
 //! - [`model`]: f₁ of eq 14, the [`NominalDynamics`] trait (f₂, B, M₄).
@@ -27,5 +28,5 @@ pub use controller::{
 pub use filter::{CommandFilterParams, CommandFilterState};
 pub use model::{f1, Nominal4, NominalDynamics};
 pub use nominal::NominalModel;
-pub use observer::{ObserverOrder, ObserverParams, ObserverState};
+pub use observer::{EstimateLevel, ObserverOrder, ObserverParams, ObserverState};
 pub use reference::{Reference, ReferenceMode, ReferenceParams, ReferenceSample};

@@ -27,6 +27,12 @@
 //!   estimate is extrapolated by ½h to t_k. Its error on a sinusoid is
 //!   A ω²/(c² + ω²).
 //! - order 0: no observer (d̂ = 0).
+//!
+//! Level ([`EstimateLevel`]). The paper's NDO filters d_a and reports
+//! d̂ = M₄ d̂_a; while M₄ changes (the exit), that report carries an extra lag
+//! (1/c)Ṁ₄M₄⁻¹d. The force-level variant filters the same measurement
+//! weighted by the step's mean M₄ (a generalized-force measurement, still
+//! without any Ṁx₂ term) and uses d̂_a = M₄⁻¹d̂ in the control law.
 use nalgebra::Vector4;
 use serde::{Deserialize, Serialize};
 
@@ -119,12 +125,13 @@ impl Default for ObserverParams {
     }
 }
 
-/// Observer state between samples, all at acceleration level (m/s², rad/s²).
+/// Observer state between samples, at the level of [`EstimateLevel`]
+/// (m/s² and rad/s², or N and N·m).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
 pub struct ObserverState {
-    /// Order 1: d̂_a at the last sample. Order 2: d̂_a at `t_meas`.
+    /// Order 1: the estimate at the last sample. Order 2: the estimate at `t_meas`.
     pub d: Vector4<f64>,
-    /// Order 2: estimate of ḋ_a at `t_meas` (zero for order 1).
+    /// Order 2: estimate of its rate at `t_meas` (zero for order 1).
     pub d_rate: Vector4<f64>,
     /// Order 2: the instant the state refers to (the last mid-step); order 1:
     /// the last sample.
@@ -199,7 +206,7 @@ impl ObserverParams {
         }
     }
 
-    /// d̂_a at time `t` from state `s`: order 1 the state itself, order 2
+    /// The estimate at time `t` from state `s`: order 1 the state itself, order 2
     /// extrapolated from `t_meas` to `t` with the rate estimate.
     pub fn estimate(&self, s: &ObserverState, t: f64) -> Vector4<f64> {
         match self.order {
@@ -216,7 +223,7 @@ mod tests {
 
     /// Drive the observer with the exact step means of d(t) = A sin(ωt).
     fn run(order: ObserverOrder, omega: f64) -> f64 {
-        let p = ObserverParams { c: 50.0, order };
+        let p = ObserverParams { c: 50.0, order, level: EstimateLevel::Acceleration };
         let h = 1e-3;
         let mut s = ObserverState::zero(0.0);
         let mut worst: f64 = 0.0;

@@ -182,10 +182,13 @@ pub struct VehicleGeometry {
     pub stations: Vec<f64>,
     /// Strips of both wings (outside the hull, |y| from R to span/2).
     pub strips: Vec<WingStrip>,
-    /// Wing chord, thickness, mid-chord x and mid-plane z, m.
+    /// Wing chord c, m.
     pub wing_chord: f64,
+    /// Wing thickness t, m.
     pub wing_thickness: f64,
+    /// Body x of the wing mid-chord line, m.
     pub wing_x: f64,
+    /// Body z of the wing mid-plane, m.
     pub wing_z: f64,
     /// Hull volume πR²(l_u + l_d), m³.
     pub hull_volume: f64,

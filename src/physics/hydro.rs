@@ -111,8 +111,11 @@ pub struct HydroState {
 /// Inputs of [`hydro_state`] that do not change during a run.
 #[derive(Debug, Clone, Copy)]
 pub struct HydroContext<'a> {
+    /// Hull slices and wing strips.
     pub geometry: &'a VehicleGeometry,
+    /// Coefficients (drag, lift, added-mass surge fraction, linear damping).
     pub vehicle: &'a VehicleParams,
+    /// Densities.
     pub environment: &'a EnvironmentParams,
     /// The wave that shapes the free surface, or `None` for calm water (z = 0).
     pub wave: Option<&'a AiryWave>,

@@ -27,13 +27,27 @@ pub struct StepReport {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum PhysicsError {
     /// The communication step is not positive and finite.
-    InvalidStep { h: f64 },
+    InvalidStep {
+        /// The rejected step size, s.
+        h: f64,
+    },
     /// The state or its derivative became NaN or infinite at time `t`.
-    NonFinite { t: f64 },
+    NonFinite {
+        /// Time of the failure, s.
+        t: f64,
+    },
     /// The error control asked for an internal step below the resolution of t.
-    StepTooSmall { t: f64, h: f64 },
+    StepTooSmall {
+        /// Time of the failure, s.
+        t: f64,
+        /// The internal step that was too small, s.
+        h: f64,
+    },
     /// More internal steps than allowed in one call.
-    TooManySteps { t: f64 },
+    TooManySteps {
+        /// Time of the failure, s.
+        t: f64,
+    },
 }
 
 impl std::fmt::Display for PhysicsError {

@@ -87,9 +87,10 @@ def _sim(plant_fmu, stop, inputs=None, start_values=None, interval=1e-3):
 
 
 def _const_input(stop, **tau):
-    names = ["time"] + list(tau)
-    dtype = [(n, np.float64) for n in names]
-    return np.array([(0.0, *tau.values()), (stop, *tau.values())], dtype=dtype)
+    """Every tau.* input held constant (the ones not given at 0)."""
+    values = [float(tau.get(n, 0.0)) for n in TAU]
+    dtype = [(n, np.float64) for n in ["time"] + TAU]
+    return np.array([(0.0, *values), (stop, *values)], dtype=dtype)
 
 
 def test_zero_thrust_stays_finite_for_10_s(plant_fmu):

@@ -1,7 +1,7 @@
 //! The C-ABI layer: one generic function per fmi2 function. The
 //! [`export_fmi2!`](crate::export_fmi2) macro writes `extern "C"` forwarders
 //! to these. Here and only here raw pointers are turned into references and
-//! slices; every entry runs under `catch_unwind` (in [`Instance::call`], or
+//! slices; every entry runs under `catch_unwind` (in `Instance::call`, or
 //! locally where no instance exists yet), so no panic crosses the boundary.
 //!
 //! # Safety

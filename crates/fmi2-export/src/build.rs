@@ -8,9 +8,11 @@ use std::path::PathBuf;
 /// Makes the FMU's `cdylib` export only the `fmi2*` functions.
 ///
 /// Call it from the FMU crate's `build.rs`. On ELF targets it writes the
-/// linker version script `{ global: fmi2*; local: *; };` into `OUT_DIR` and
-/// passes it with `cargo:rustc-cdylib-link-arg=-Wl,--version-script=…`; this
-/// also hides `callback_log`, which fmi-sys's fmi2 feature links in. On
+/// linker version script `{ global: fmi2*; local: callback_log; *; };` into `OUT_DIR` and
+/// passes it with `cargo:rustc-cdylib-link-arg=-Wl,--version-script=...`.
+/// `callback_log` (a `#[no_mangle]` function of fmi-sys's fmi2 feature) is
+/// named explicitly: rustc's own version script lists it as global, and in
+/// GNU ld an explicit name wins over the `local: *` wildcard. On
 /// macOS it passes an exported-symbols list instead; on Windows nothing is
 /// needed (a cdylib exports only its `#[no_mangle]` functions there).
 pub fn export_only_fmi2_symbols() {

@@ -78,7 +78,7 @@ impl Fnv128 {
     }
 }
 
-/// The variable with value reference `vr` (`vr` ≥ 1; 0 is `time`).
+/// The variable with value reference `vr` (`vr` >= 1; 0 is `time`).
 pub(crate) fn variable<M: Model>(vr: u32) -> Option<&'static Variable<M>> {
     let i = (vr as usize).checked_sub(1)?;
     M::info().variables.get(i)
@@ -316,7 +316,7 @@ mod tests {
         for ok in ["x", "eta.x", "a_b.c1", "tau.X", "q[1]", "a[1,2].b"] {
             assert!(is_structured_name(ok), "{ok}");
         }
-        for bad in ["", "1x", "a..b", "a.", "a b", "a[]", "a[x]", "é"] {
+        for bad in ["", "1x", "a..b", "a.", "a b", "a[]", "a[x]", "\u{e9}"] {
             assert!(!is_structured_name(bad), "{bad}");
         }
     }

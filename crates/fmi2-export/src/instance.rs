@@ -1,6 +1,6 @@
 //! One FMU instance and the FMI-generic work of every function, in safe
 //! Rust. The C-ABI layer ([`crate::abi`]) turns pointers into slices and
-//! calls [`Instance::call`], which applies the state table, catches panics
+//! calls `Instance::call`, which applies the state table, catches panics
 //! and keeps the worst status.
 
 use std::ffi::{CStr, CString};
@@ -34,7 +34,7 @@ pub(crate) const FATAL: fmi2Status = fmi2Status_fmi2Fatal;
 pub const TIME_RTOL: f64 = 1e-9;
 
 /// The result of the work of one function: a status below fmi2Error, or the
-/// reason of an fmi2Error (logged by [`Instance::call`]).
+/// reason of an fmi2Error (logged by `Instance::call`).
 pub(crate) type Outcome = Result<fmi2Status, String>;
 
 /// A value arriving through fmi2SetXxx.
@@ -158,7 +158,7 @@ impl<M: Model> Instance<M> {
 
     /// Runs the work of `function`: state check against the table, the work
     /// under `catch_unwind`, then the worst status decides the next state
-    /// (fmi2Error → [`State::Error`], fmi2Fatal or a panic → [`State::Fatal`]).
+    /// (fmi2Error: [`State::Error`]; fmi2Fatal or a panic: [`State::Fatal`]).
     pub(crate) fn call(
         &mut self,
         function: Function,

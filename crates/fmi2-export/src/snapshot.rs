@@ -10,7 +10,7 @@
 //! | 2 + n | model identifier (u16 length, UTF-8) |
 //! | 2 + n | GUID (u16 length, UTF-8) |
 //! | 8 | payload length |
-//! | payload | bincode (fixed-width integers) of [`Snapshot`] |
+//! | payload | bincode (fixed-width integers) of `Snapshot` |
 //! | 4 | CRC-32 (IEEE) of every byte before it |
 
 use bincode::Options;

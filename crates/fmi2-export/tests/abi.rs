@@ -340,6 +340,9 @@ fn logging_only_when_enabled_with_the_right_category() {
     );
 }
 
+/// A call that sets one value on a slave.
+type Setter = Box<dyn Fn(&mut Slave<'static>) -> fmi2Status>;
+
 #[test]
 fn causality_and_variability_rules() {
     // Instantiated: fixed and tunable parameters and inputs.
@@ -365,7 +368,7 @@ fn causality_and_variability_rules() {
         last_error(&s)
     );
 
-    let cases: [(&str, Box<dyn Fn(&mut Slave<'static>) -> fmi2Status>, &str); 5] = [
+    let cases: [(&str, Setter, &str); 5] = [
         (
             "output",
             Box::new(|s| s.set_real(&[vr::X], &[0.0])),

@@ -107,7 +107,9 @@ impl Model for UaavPlant {
             self.diagnose(&plant, t + h);
         }
         self.plant = Some(plant);
-        result.map_err(|e| ModelError::new(format!("integration from t = {t} over h = {h} failed: {e}")))?;
+        result.map_err(|e| {
+            ModelError::new(format!("integration from t = {t} over h = {h} failed: {e}"))
+        })?;
         if self.phase != before && log.enabled("logEvents") {
             log.log(
                 "logEvents",
@@ -121,8 +123,12 @@ impl Model for UaavPlant {
         // Before initialization the outputs follow the initial-condition
         // parameters (a master may read them in InitializationMode).
         if self.plant.is_none() {
-            self.x.fixed_rows_mut::<6>(0).copy_from(&self.params.initial.eta);
-            self.x.fixed_rows_mut::<6>(6).copy_from(&self.params.initial.nu);
+            self.x
+                .fixed_rows_mut::<6>(0)
+                .copy_from(&self.params.initial.eta);
+            self.x
+                .fixed_rows_mut::<6>(6)
+                .copy_from(&self.params.initial.nu);
             if let Ok(plant) = Plant::new(self.params.clone()) {
                 self.diagnose(&plant, t);
             }
@@ -168,21 +174,81 @@ const fn si(kg: i32, m: i32, s: i32, rad: i32) -> [i32; 8] {
 }
 
 static UNITS: &[UnitDefinition] = &[
-    UnitDefinition { name: "1", base: SI, display: &[] },
-    UnitDefinition { name: "m", base: si(0, 1, 0, 0), display: &[] },
-    UnitDefinition { name: "s", base: si(0, 0, 1, 0), display: &[] },
-    UnitDefinition { name: "kg", base: si(1, 0, 0, 0), display: &[] },
-    UnitDefinition { name: "rad", base: si(0, 0, 0, 1), display: &[("deg", 57.295_779_513_082_32, 0.0)] },
-    UnitDefinition { name: "m/s", base: si(0, 1, -1, 0), display: &[] },
-    UnitDefinition { name: "rad/s", base: si(0, 0, -1, 1), display: &[("deg/s", 57.295_779_513_082_32, 0.0)] },
-    UnitDefinition { name: "m/s2", base: si(0, 1, -2, 0), display: &[] },
-    UnitDefinition { name: "N", base: si(1, 1, -2, 0), display: &[] },
-    UnitDefinition { name: "N.m", base: si(1, 2, -2, 0), display: &[] },
-    UnitDefinition { name: "kg.m2", base: si(1, 2, 0, 0), display: &[] },
-    UnitDefinition { name: "kg/m3", base: si(1, -3, 0, 0), display: &[] },
-    UnitDefinition { name: "N.s/m", base: si(1, 0, -1, 0), display: &[] },
-    UnitDefinition { name: "N.m.s", base: si(1, 2, -1, 0), display: &[] },
-    UnitDefinition { name: "N.s2/m2", base: si(1, -1, 0, 0), display: &[] },
+    UnitDefinition {
+        name: "1",
+        base: SI,
+        display: &[],
+    },
+    UnitDefinition {
+        name: "m",
+        base: si(0, 1, 0, 0),
+        display: &[],
+    },
+    UnitDefinition {
+        name: "s",
+        base: si(0, 0, 1, 0),
+        display: &[],
+    },
+    UnitDefinition {
+        name: "kg",
+        base: si(1, 0, 0, 0),
+        display: &[],
+    },
+    UnitDefinition {
+        name: "rad",
+        base: si(0, 0, 0, 1),
+        display: &[("deg", 57.295_779_513_082_32, 0.0)],
+    },
+    UnitDefinition {
+        name: "m/s",
+        base: si(0, 1, -1, 0),
+        display: &[],
+    },
+    UnitDefinition {
+        name: "rad/s",
+        base: si(0, 0, -1, 1),
+        display: &[("deg/s", 57.295_779_513_082_32, 0.0)],
+    },
+    UnitDefinition {
+        name: "m/s2",
+        base: si(0, 1, -2, 0),
+        display: &[],
+    },
+    UnitDefinition {
+        name: "N",
+        base: si(1, 1, -2, 0),
+        display: &[],
+    },
+    UnitDefinition {
+        name: "N.m",
+        base: si(1, 2, -2, 0),
+        display: &[],
+    },
+    UnitDefinition {
+        name: "kg.m2",
+        base: si(1, 2, 0, 0),
+        display: &[],
+    },
+    UnitDefinition {
+        name: "kg/m3",
+        base: si(1, -3, 0, 0),
+        display: &[],
+    },
+    UnitDefinition {
+        name: "N.s/m",
+        base: si(1, 0, -1, 0),
+        display: &[],
+    },
+    UnitDefinition {
+        name: "N.m.s",
+        base: si(1, 2, -1, 0),
+        display: &[],
+    },
+    UnitDefinition {
+        name: "N.s2/m2",
+        base: si(1, -1, 0, 0),
+        display: &[],
+    },
 ];
 
 /// A Real parameter bound to a place in [`UaavPlant`].
@@ -419,7 +485,8 @@ pub static VARIABLES: &[Variable<UaavPlant>] = &[
 static INFO: ModelInfo<UaavPlant> = ModelInfo {
     model_identifier: MODEL_IDENTIFIER,
     model_name: "UaavPlant",
-    description: "6-DOF unmanned aerial-aquatic vehicle crossing the water surface, with wind, wave and \
+    description:
+        "6-DOF unmanned aerial-aquatic vehicle crossing the water surface, with wind, wave and \
                   synthetic disturbance loads (Cao et al., J. Mar. Sci. Eng. 2024, 12(1), 60)",
     version: env!("CARGO_PKG_VERSION"),
     author: "uaav-fmu",

@@ -1,4 +1,4 @@
-//! The test model: a damped mass-spring `m·a = F − c·v − k·x`, stepped with
+//! The test model: a damped mass-spring `m*a = F - c*v - k*x`, stepped with
 //! semi-implicit Euler sub-steps. It has a fixed and a tunable parameter, an
 //! input, an output with direct feedthrough (`a` depends on `F`), Integer,
 //! Boolean and String variables, and an injectable fault for error and
@@ -70,6 +70,8 @@ pub mod vr {
     pub const ENERGY: u32 = 14;
 }
 
+/// A Real variable without display unit or explicit `initial`.
+#[allow(clippy::too_many_arguments)]
 const fn real(
     name: &'static str,
     description: &'static str,

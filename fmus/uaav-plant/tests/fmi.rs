@@ -1,0 +1,273 @@
+//! UaavPlant through its own C ABI (the `fmi2*` functions this crate
+//! exports), driven with fmi2-export's driver: the FMI behaviour of SPEC 5.
+
+use fmi2_export::driver::{FmuState, Slave};
+use fmi2_export::fmi2::{fmi2Status_fmi2Error as ERROR, fmi2Status_fmi2OK as OK};
+use uaav_plant::{UaavPlant, FMI2_FUNCTIONS, VARIABLES};
+
+const H: f64 = 1e-3;
+const STATE: [&str; 12] = [
+    "eta.x",
+    "eta.y",
+    "eta.z",
+    "eta.phi",
+    "eta.theta",
+    "eta.psi",
+    "nu.u",
+    "nu.v",
+    "nu.w",
+    "nu.p",
+    "nu.q",
+    "nu.r",
+];
+
+fn vr(name: &str) -> u32 {
+    VARIABLES
+        .iter()
+        .position(|v| v.name == name)
+        .map(|i| i as u32 + 1)
+        .unwrap_or_else(|| panic!("no variable {name}"))
+}
+
+fn guid() -> String {
+    fmi2_export::guid::<UaavPlant>()
+}
+
+fn started(name: &str) -> Slave<'static> {
+    let mut s = Slave::new(&FMI2_FUNCTIONS, name, &guid(), false).expect("instantiate");
+    assert_eq!(s.initialize(0.0, None), OK);
+    s
+}
+
+fn state_vrs() -> Vec<u32> {
+    STATE.iter().map(|n| vr(n)).collect()
+}
+
+fn read_state(s: &mut Slave<'_>) -> Vec<f64> {
+    let vrs = state_vrs();
+    let mut out = vec![0.0; vrs.len()];
+    assert_eq!(s.get_real(&vrs, &mut out), OK);
+    out
+}
+
+/// Steps `n` times from `t0` with a thrust that varies per step, returning
+/// the bit patterns of the state after each step.
+fn run(s: &mut Slave<'_>, t0: f64, n: usize) -> Vec<Vec<u64>> {
+    let tau = [vr("tau.X"), vr("tau.M")];
+    (0..n)
+        .map(|k| {
+            let t = t0 + k as f64 * H;
+            assert_eq!(s.set_real(&tau, &[300.0 + 50.0 * (7.0 * t).sin(), 2.0]), OK);
+            assert_eq!(s.do_step(t, H), OK, "step at {t}");
+            read_state(s).iter().map(|v| v.to_bits()).collect()
+        })
+        .collect()
+}
+
+#[test]
+fn declaration_is_consistent() {
+    fmi2_export::check_declaration::<UaavPlant>().expect("declaration");
+}
+
+#[test]
+fn kept_model_description_is_up_to_date() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../modelDescription/UaavPlant.xml"
+    );
+    let kept = std::fs::read_to_string(path).expect("modelDescription/UaavPlant.xml exists");
+    assert!(
+        kept == uaav_plant::model_description_xml(),
+        "modelDescription/UaavPlant.xml is stale: run `cargo run --release -p fmu-build`"
+    );
+}
+
+#[test]
+fn call_sequence_follows_the_fmi2_state_machine() {
+    let passed = fmi2_export::conformance::check_call_sequence(&FMI2_FUNCTIONS, &guid(), H)
+        .unwrap_or_else(|failures| panic!("{} failures:\n{}", failures.len(), failures.join("\n")));
+    assert!(passed > 100, "only {passed} checks ran");
+}
+
+#[test]
+fn saving_and_restoring_the_state_reproduces_a_run_bit_for_bit() {
+    let mut s = started("restore");
+    run(&mut s, 0.0, 200);
+    let mut saved = FmuState::null();
+    assert_eq!(s.get_fmu_state(&mut saved), OK);
+    let first = run(&mut s, 0.2, 300);
+    assert_eq!(s.set_fmu_state(&saved), OK);
+    let second = run(&mut s, 0.2, 300);
+    assert_eq!(first, second);
+    assert_eq!(s.free_fmu_state(&mut saved), OK);
+}
+
+#[test]
+fn a_serialized_state_continues_identically_in_a_fresh_instance() {
+    let mut a = started("a");
+    run(&mut a, 0.0, 500);
+    let mut st = FmuState::null();
+    assert_eq!(a.get_fmu_state(&mut st), OK);
+    let (status, blob) = a.serialize_fmu_state(&st);
+    assert_eq!(status, OK);
+    assert_eq!(a.free_fmu_state(&mut st), OK);
+    let expected = run(&mut a, 0.5, 500);
+
+    let mut b = Slave::new(&FMI2_FUNCTIONS, "b", &guid(), false).expect("instantiate");
+    assert_eq!(b.initialize(0.0, None), OK);
+    let mut restored = FmuState::null();
+    assert_eq!(b.de_serialize_fmu_state(&blob, &mut restored), OK);
+    assert_eq!(b.set_fmu_state(&restored), OK);
+    assert_eq!(b.free_fmu_state(&mut restored), OK);
+    assert_eq!(run(&mut b, 0.5, 500), expected);
+}
+
+#[test]
+fn corrupted_truncated_and_empty_blobs_are_refused() {
+    let mut a = started("blob");
+    run(&mut a, 0.0, 10);
+    let mut st = FmuState::null();
+    assert_eq!(a.get_fmu_state(&mut st), OK);
+    let (_, blob) = a.serialize_fmu_state(&st);
+    a.free_fmu_state(&mut st);
+    let mut flipped = blob.clone();
+    let mid = flipped.len() / 2;
+    flipped[mid] ^= 0x40;
+    for (what, bad) in [
+        ("flipped byte", flipped),
+        ("truncated", blob[..blob.len() - 9].to_vec()),
+        ("empty", Vec::new()),
+    ] {
+        let mut fresh = started("victim");
+        let mut out = FmuState::null();
+        assert_eq!(
+            fresh.de_serialize_fmu_state(&bad, &mut out),
+            ERROR,
+            "{what}"
+        );
+        assert!(
+            !fresh.take_messages().is_empty(),
+            "{what}: no logged reason"
+        );
+    }
+}
+
+#[test]
+fn two_instances_in_one_process_are_independent() {
+    let mut a = started("a");
+    let mut b = started("b");
+    let reference = run(&mut started("ref"), 0.0, 300);
+    // Interleave: b gets another thrust in between, a must not notice.
+    let mut got = Vec::new();
+    let tau = [vr("tau.X"), vr("tau.M")];
+    for k in 0..300 {
+        let t = k as f64 * H;
+        assert_eq!(b.set_real(&tau, &[-100.0, 0.0]), OK);
+        assert_eq!(b.do_step(t, H), OK);
+        got.extend(run_one(&mut a, t));
+    }
+    assert_eq!(got, reference);
+    assert_ne!(read_state(&mut a), read_state(&mut b));
+}
+
+fn run_one(s: &mut Slave<'_>, t: f64) -> Vec<Vec<u64>> {
+    let tau = [vr("tau.X"), vr("tau.M")];
+    assert_eq!(s.set_real(&tau, &[300.0 + 50.0 * (7.0 * t).sin(), 2.0]), OK);
+    assert_eq!(s.do_step(t, H), OK);
+    vec![read_state(s).iter().map(|v| v.to_bits()).collect()]
+}
+
+#[test]
+fn instances_on_parallel_threads_match_serial_runs() {
+    let serial = run(&mut started("serial"), 0.0, 400);
+    let handles: Vec<_> = (0..4)
+        .map(|i| std::thread::spawn(move || run(&mut started(&format!("thread{i}")), 0.0, 400)))
+        .collect();
+    for h in handles {
+        assert_eq!(h.join().expect("thread"), serial);
+    }
+}
+
+#[test]
+fn invalid_parameters_are_refused_with_the_variable_named() {
+    for (name, value) in [
+        ("vehicle.mass", -1.0),
+        ("vehicle.radius", 0.0),
+        ("vehicle.Iy", f64::NAN),
+    ] {
+        let mut s = Slave::new(&FMI2_FUNCTIONS, "bad", &guid(), false).expect("instantiate");
+        let set = s.set_real(&[vr(name)], &[value]);
+        let refused_at_set = set == ERROR;
+        if !refused_at_set {
+            // Passed the declared range (e.g. radius 0 is >= min 0): the
+            // model's validation must refuse it at initialization.
+            assert_eq!(s.setup_experiment(0.0, None), OK);
+            assert_eq!(s.enter_initialization_mode(), OK);
+            assert_eq!(
+                s.exit_initialization_mode(),
+                ERROR,
+                "{name} = {value} accepted"
+            );
+        }
+        let log = s.take_messages();
+        assert!(
+            log.iter().any(|m| m.message.contains(name)),
+            "{name}: no message names it: {log:?}"
+        );
+    }
+}
+
+#[test]
+fn do_step_refuses_a_wrong_communication_point_and_bad_step_sizes() {
+    let mut s = started("time");
+    assert_eq!(s.do_step(0.0, H), OK);
+    assert_eq!(s.do_step(0.5, H), ERROR);
+    let mut s = started("time");
+    assert_eq!(s.do_step(0.0, 0.0), ERROR);
+    let mut s = started("time");
+    assert_eq!(s.do_step(0.0, f64::NAN), ERROR);
+    let mut s = Slave::new(&FMI2_FUNCTIONS, "stop", &guid(), false).expect("instantiate");
+    assert_eq!(s.initialize(0.0, Some(0.01)), OK);
+    assert_eq!(s.do_step(0.0, 0.005), OK);
+    assert_eq!(
+        s.do_step(0.005, 0.01),
+        ERROR,
+        "step past the stop time accepted"
+    );
+}
+
+#[test]
+fn outputs_are_the_initial_state_in_initialization_mode() {
+    let mut s = Slave::new(&FMI2_FUNCTIONS, "init", &guid(), false).expect("instantiate");
+    assert_eq!(s.set_real(&[vr("initial.eta.z")], &[3.5]), OK);
+    assert_eq!(s.setup_experiment(0.0, None), OK);
+    assert_eq!(s.enter_initialization_mode(), OK);
+    assert_eq!(s.real(vr("eta.z")), 3.5);
+    assert_eq!(s.real(vr("height")), -3.5);
+    assert_eq!(s.integer(vr("phase")), 1);
+    assert_eq!(s.exit_initialization_mode(), OK);
+    assert_eq!(s.real(vr("eta.theta")), 0.698);
+}
+
+#[test]
+fn a_step_of_10_ms_ends_where_ten_steps_of_1_ms_end() {
+    let mut a = started("fine");
+    let mut b = started("coarse");
+    let tau = [vr("tau.X")];
+    assert_eq!(a.set_real(&tau, &[400.0]), OK);
+    assert_eq!(b.set_real(&tau, &[400.0]), OK);
+    for k in 0..1000 {
+        assert_eq!(a.do_step(k as f64 * H, H), OK);
+    }
+    for k in 0..100 {
+        assert_eq!(b.do_step(k as f64 * 10.0 * H, 10.0 * H), OK);
+    }
+    let (xa, xb) = (read_state(&mut a), read_state(&mut b));
+    for (i, (p, q)) in xa.iter().zip(&xb).enumerate() {
+        assert!(
+            (p - q).abs() < 1e-5 * (1.0 + p.abs()),
+            "{}: {p} vs {q}",
+            STATE[i]
+        );
+    }
+}
