@@ -457,7 +457,7 @@
     </ScalarVariable>
     <!-- index 100 -->
     <ScalarVariable name="numerics.panelAxial" valueReference="99" description="Froude-Krylov panel mesh: panels along the hull" causality="parameter" variability="fixed">
-      <Integer min="1" max="4096" start="40"/>
+      <Integer min="1" max="4096" start="32"/>
     </ScalarVariable>
     <!-- index 101 -->
     <ScalarVariable name="numerics.panelAround" valueReference="100" description="Froude-Krylov panel mesh: panels around the hull" causality="parameter" variability="fixed">
@@ -465,7 +465,7 @@
     </ScalarVariable>
     <!-- index 102 -->
     <ScalarVariable name="numerics.panelSpan" valueReference="101" description="Froude-Krylov panel mesh: panels along each wing&apos;s span" causality="parameter" variability="fixed">
-      <Integer min="1" max="4096" start="6"/>
+      <Integer min="1" max="4096" start="8"/>
     </ScalarVariable>
     <!-- index 103 -->
     <ScalarVariable name="numerics.rtol" valueReference="102" description="Relative tolerance of the Dormand-Prince 5(4) integrator" causality="parameter" variability="fixed">

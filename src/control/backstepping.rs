@@ -43,7 +43,7 @@ pub fn virtual_control(
 
 /// Analytic α̇₁ (eq 21, with the ḟ₁ term that eq 21 omits):
 /// α̇₁ = q (∂f₁/∂θ)ᵀ(−k₁e₁ + ẋ₁d) + f₁ᵀ(−k₁ė₁ + ẍ₁d), ė₁ = f₁x₂ − ẋ₁d
-/// (θ̇ = q = x₂[3]).
+/// (θ̇ = q, the last component of x₂).
 pub fn alpha1_dot(
     k1: f64,
     theta: f64,

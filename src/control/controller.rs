@@ -16,6 +16,11 @@
 //! at t_k already uses d̂ from the measurement at t_k. The command filter and
 //! ξ are propagated from the committed sample to `t` with the committed α₁
 //! held. Nothing allocates.
+//!
+//! A Jacobi master reads the outputs before it sets the new inputs: a wrapper
+//! should then return [`Controller::committed`]'s output (the control of the
+//! last committed sample) instead of calling `output` at the new time with
+//! the stale inputs, which would measure a zero velocity increment.
 use nalgebra::{Matrix4, Vector4, Vector6};
 use serde::{Deserialize, Serialize};
 

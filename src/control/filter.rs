@@ -155,6 +155,9 @@ mod tests {
         // At t = 2 s, α^f lags the ramp 2t by 2ζ/ω + h/2 in time (ramp lag of
         // the filter plus the half step of the hold).
         let lag = (2.0 * 2.0 - s.alpha_f[0]) / 2.0;
-        assert!((lag - (2.0 * p.zeta / p.omega + 0.0005)).abs() < 1e-3, "lag {lag}");
+        assert!(
+            (lag - (2.0 * p.zeta / p.omega + 0.0005)).abs() < 1e-3,
+            "lag {lag}"
+        );
     }
 }

@@ -5,7 +5,7 @@
 //! roll/yaw PD regulator. See docs/controller.md.
 #![deny(missing_docs)]
 //!
-//! - [`reference`]: eq 31 (heights → NED) or an external reference.
+//! - [`reference`](mod@reference): eq 31 (heights → NED) or an external reference.
 //! - [`model`]: f₁ of eq 14, the [`NominalDynamics`] trait (f₂, B, M₄).
 //! - [`nominal`]: [`NominalModel`], the plant physics in calm water.
 //! - [`backstepping`]: e₁, α₁, α̇₁, u, V₂ (eq 15–22, 28).

@@ -223,7 +223,11 @@ mod tests {
 
     /// Drive the observer with the exact step means of d(t) = A sin(ωt).
     fn run(order: ObserverOrder, omega: f64) -> f64 {
-        let p = ObserverParams { c: 50.0, order, level: EstimateLevel::Acceleration };
+        let p = ObserverParams {
+            c: 50.0,
+            order,
+            level: EstimateLevel::Acceleration,
+        };
         let h = 1e-3;
         let mut s = ObserverState::zero(0.0);
         let mut worst: f64 = 0.0;

@@ -229,9 +229,9 @@ impl Default for Numerics {
         Self {
             hull_slices: 40,
             wing_strips: 6,
-            panel_axial: 40,
-            panel_around: 16,
-            panel_span: 6,
+            panel_axial: super::disturbance::panel::RECOMMENDED_N_AXIAL,
+            panel_around: super::disturbance::panel::RECOMMENDED_N_AROUND,
+            panel_span: super::disturbance::panel::RECOMMENDED_N_SPAN,
             rtol: 1e-6,
             atol: 1e-8,
             max_step: 5e-3,
