@@ -3,5 +3,5 @@
 //! Vehicle under Complex Coupling Interferences", J. Mar. Sci. Eng. 2024,
 //! 12(1), 60. Equation numbers "(eq N)" are the paper's.
 
-pub mod physics;
 pub mod control;
+pub mod physics;

@@ -74,13 +74,14 @@ impl ObserverOrder {
 pub enum EstimateLevel {
     /// 0: the disturbance acceleration d_a of eq 14 (the paper's NDO with
     /// p = c·x₂); d̂ = M₄ d̂_a is reported.
-    #[default]
     Acceleration,
     /// 1: the generalized force: the same measurement weighted by the step's
     /// mean mass submatrix, D_meas = ½(M₄,k−1 + M₄,k) d_meas, is filtered;
     /// d̂_a = M₄⁻¹ d̂ is used by the control law. Its lag on d is exactly the
     /// formula of the module doc even while M₄ changes (no (1/c)Ṁ₄M₄⁻¹d
-    /// term).
+    /// term). The default: the loads to estimate are forces, and the
+    /// vehicle's mass matrix changes through the exit.
+    #[default]
     Force,
 }
 
@@ -120,7 +121,7 @@ impl Default for ObserverParams {
         ObserverParams {
             c: 50.0,
             order: ObserverOrder::First,
-            level: EstimateLevel::Acceleration,
+            level: EstimateLevel::Force,
         }
     }
 }
