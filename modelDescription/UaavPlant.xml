@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="UaavPlant" guid="{6418d0df-aaf7-0584-9606-8edb067a4b4e}" description="6-DOF unmanned aerial-aquatic vehicle crossing the water surface, with wind, wave and synthetic disturbance loads (Cao et al., J. Mar. Sci. Eng. 2024, 12(1), 60)" author="uaav-fmu" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="UaavPlant" guid="{e7458537-ca1b-5c2c-bfc1-a0dd95d7d75a}" description="6-DOF unmanned aerial-aquatic vehicle crossing the water surface, with wind, wave and synthetic disturbance loads (Cao et al., J. Mar. Sci. Eng. 2024, 12(1), 60)" author="uaav-fmu" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="UaavPlant" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -10,6 +10,9 @@
     </Unit>
     <Unit name="s">
       <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
     </Unit>
     <Unit name="kg">
       <BaseUnit kg="1"/>
@@ -28,11 +31,20 @@
     <Unit name="m/s2">
       <BaseUnit m="1" s="-2"/>
     </Unit>
+    <Unit name="rad/s2">
+      <BaseUnit s="-2" rad="1"/>
+    </Unit>
     <Unit name="N">
       <BaseUnit kg="1" m="1" s="-2"/>
     </Unit>
     <Unit name="N.m">
       <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="N.m/rad">
+      <BaseUnit kg="1" m="2" s="-2" rad="-1"/>
+    </Unit>
+    <Unit name="N.m.s/rad">
+      <BaseUnit kg="1" m="2" s="-1" rad="-1"/>
     </Unit>
     <Unit name="kg.m2">
       <BaseUnit kg="1" m="2"/>
@@ -336,124 +348,124 @@
       <Real unit="m/s2" min="0.0" start="9.81"/>
     </ScalarVariable>
     <!-- index 70 -->
-    <ScalarVariable name="synthetic.enabled" valueReference="69" description="Apply the synthetic disturbance of eq 30" causality="parameter" variability="tunable">
-      <Boolean start="true"/>
+    <ScalarVariable name="numerics.hullSlices" valueReference="69" description="Axial hull slices of the immersion, added-mass and drag integrals" causality="parameter" variability="fixed">
+      <Integer min="1" max="4096" start="40"/>
     </ScalarVariable>
     <!-- index 71 -->
-    <ScalarVariable name="synthetic.scale" valueReference="70" description="Overall factor on the eq 30 loads" causality="parameter" variability="tunable">
-      <Real unit="1" start="1.0"/>
+    <ScalarVariable name="numerics.wingStrips" valueReference="70" description="Span strips per wing" causality="parameter" variability="fixed">
+      <Integer min="1" max="4096" start="6"/>
     </ScalarVariable>
     <!-- index 72 -->
-    <ScalarVariable name="wind.enabled" valueReference="71" description="Apply the wind load of eq 6 (on the emerged fraction)" causality="parameter" variability="tunable">
-      <Boolean start="false"/>
+    <ScalarVariable name="synthetic.enabled" valueReference="71" description="Apply the synthetic disturbance of eq 30" causality="parameter" variability="tunable">
+      <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 73 -->
-    <ScalarVariable name="wind.velocity.x" valueReference="72" description="Wind velocity v_w, north component (earth frame)" causality="parameter" variability="tunable">
-      <Real unit="m/s" start="-5.0"/>
+    <ScalarVariable name="synthetic.scale" valueReference="72" description="Overall factor on the eq 30 loads" causality="parameter" variability="tunable">
+      <Real unit="1" start="1.0"/>
     </ScalarVariable>
     <!-- index 74 -->
-    <ScalarVariable name="wind.velocity.y" valueReference="73" description="Wind velocity v_w, east component" causality="parameter" variability="tunable">
-      <Real unit="m/s" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 75 -->
-    <ScalarVariable name="wind.velocity.z" valueReference="74" description="Wind velocity v_w, down component" causality="parameter" variability="tunable">
-      <Real unit="m/s" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 76 -->
-    <ScalarVariable name="wind.drag.x" valueReference="75" description="Wind drag coefficient C_d,wind along body x" causality="parameter" variability="tunable">
-      <Real unit="N.s2/m2" min="0.0" start="0.02"/>
-    </ScalarVariable>
-    <!-- index 77 -->
-    <ScalarVariable name="wind.drag.y" valueReference="76" description="Wind drag coefficient along body y" causality="parameter" variability="tunable">
-      <Real unit="N.s2/m2" min="0.0" start="0.6"/>
-    </ScalarVariable>
-    <!-- index 78 -->
-    <ScalarVariable name="wind.drag.z" valueReference="77" description="Wind drag coefficient along body z" causality="parameter" variability="tunable">
-      <Real unit="N.s2/m2" min="0.0" start="0.6"/>
-    </ScalarVariable>
-    <!-- index 79 -->
-    <ScalarVariable name="wind.rWp.x" valueReference="78" description="Centre of wind pressure r_wp, body x" causality="parameter" variability="tunable">
-      <Real unit="m" start="0.5"/>
-    </ScalarVariable>
-    <!-- index 80 -->
-    <ScalarVariable name="wind.rWp.y" valueReference="79" description="Centre of wind pressure r_wp, body y" causality="parameter" variability="tunable">
-      <Real unit="m" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 81 -->
-    <ScalarVariable name="wind.rWp.z" valueReference="80" description="Centre of wind pressure r_wp, body z" causality="parameter" variability="tunable">
-      <Real unit="m" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 82 -->
-    <ScalarVariable name="waves.enabled" valueReference="81" description="Apply the regular Airy wave (Froude-Krylov load of eq 10, 11; the wetted volume follows the elevation)" causality="parameter" variability="fixed">
+    <ScalarVariable name="wind.enabled" valueReference="73" description="Apply the wind load of eq 6 (on the emerged fraction)" causality="parameter" variability="tunable">
       <Boolean start="false"/>
     </ScalarVariable>
-    <!-- index 83 -->
-    <ScalarVariable name="waves.amplitude" valueReference="82" description="Wave amplitude zeta_a (eq 7, 8)" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="0.1"/>
+    <!-- index 75 -->
+    <ScalarVariable name="wind.velocity.x" valueReference="74" description="Wind velocity v_w, north component (earth frame)" causality="parameter" variability="tunable">
+      <Real unit="m/s" start="-5.0"/>
     </ScalarVariable>
-    <!-- index 84 -->
-    <ScalarVariable name="waves.omega" valueReference="83" description="Wave circular frequency omega_w; k = omega^2/g (deep water)" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="0.0" start="2.0"/>
-    </ScalarVariable>
-    <!-- index 85 -->
-    <ScalarVariable name="waves.heading" valueReference="84" description="Propagation direction beta, from north towards east" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 86 -->
-    <ScalarVariable name="initial.eta.x" valueReference="85" description="Initial north position" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 87 -->
-    <ScalarVariable name="initial.eta.y" valueReference="86" description="Initial east position" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 88 -->
-    <ScalarVariable name="initial.eta.z" valueReference="87" description="Initial down position (+2: 2 m under water)" causality="parameter" variability="fixed">
-      <Real unit="m" start="2.0"/>
-    </ScalarVariable>
-    <!-- index 89 -->
-    <ScalarVariable name="initial.eta.phi" valueReference="88" description="Initial roll angle (|phi| &lt; 90 deg, where T of eq 2 is regular)" causality="parameter" variability="fixed">
-      <Real unit="rad" min="-1.5" max="1.5" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 90 -->
-    <ScalarVariable name="initial.eta.theta" valueReference="89" description="Initial pitch angle" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0.698"/>
-    </ScalarVariable>
-    <!-- index 91 -->
-    <ScalarVariable name="initial.eta.psi" valueReference="90" description="Initial yaw angle" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 92 -->
-    <ScalarVariable name="initial.nu.u" valueReference="91" description="Initial surge velocity" causality="parameter" variability="fixed">
-      <Real unit="m/s" start="0.169"/>
-    </ScalarVariable>
-    <!-- index 93 -->
-    <ScalarVariable name="initial.nu.v" valueReference="92" description="Initial sway velocity" causality="parameter" variability="fixed">
+    <!-- index 76 -->
+    <ScalarVariable name="wind.velocity.y" valueReference="75" description="Wind velocity v_w, east component" causality="parameter" variability="tunable">
       <Real unit="m/s" start="0.0"/>
     </ScalarVariable>
+    <!-- index 77 -->
+    <ScalarVariable name="wind.velocity.z" valueReference="76" description="Wind velocity v_w, down component" causality="parameter" variability="tunable">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 78 -->
+    <ScalarVariable name="wind.drag.x" valueReference="77" description="Wind drag coefficient C_d,wind along body x" causality="parameter" variability="tunable">
+      <Real unit="N.s2/m2" min="0.0" start="0.02"/>
+    </ScalarVariable>
+    <!-- index 79 -->
+    <ScalarVariable name="wind.drag.y" valueReference="78" description="Wind drag coefficient along body y" causality="parameter" variability="tunable">
+      <Real unit="N.s2/m2" min="0.0" start="0.6"/>
+    </ScalarVariable>
+    <!-- index 80 -->
+    <ScalarVariable name="wind.drag.z" valueReference="79" description="Wind drag coefficient along body z" causality="parameter" variability="tunable">
+      <Real unit="N.s2/m2" min="0.0" start="0.6"/>
+    </ScalarVariable>
+    <!-- index 81 -->
+    <ScalarVariable name="wind.rWp.x" valueReference="80" description="Centre of wind pressure r_wp, body x" causality="parameter" variability="tunable">
+      <Real unit="m" start="0.5"/>
+    </ScalarVariable>
+    <!-- index 82 -->
+    <ScalarVariable name="wind.rWp.y" valueReference="81" description="Centre of wind pressure r_wp, body y" causality="parameter" variability="tunable">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 83 -->
+    <ScalarVariable name="wind.rWp.z" valueReference="82" description="Centre of wind pressure r_wp, body z" causality="parameter" variability="tunable">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 84 -->
+    <ScalarVariable name="waves.enabled" valueReference="83" description="Apply the regular Airy wave (Froude-Krylov load of eq 10, 11; the wetted volume follows the elevation)" causality="parameter" variability="fixed">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- index 85 -->
+    <ScalarVariable name="waves.amplitude" valueReference="84" description="Wave amplitude zeta_a (eq 7, 8)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" start="0.1"/>
+    </ScalarVariable>
+    <!-- index 86 -->
+    <ScalarVariable name="waves.omega" valueReference="85" description="Wave circular frequency omega_w; k = omega^2/g (deep water)" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.0" start="2.0"/>
+    </ScalarVariable>
+    <!-- index 87 -->
+    <ScalarVariable name="waves.heading" valueReference="86" description="Propagation direction beta, from north towards east" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 88 -->
+    <ScalarVariable name="initial.eta.x" valueReference="87" description="Initial north position" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 89 -->
+    <ScalarVariable name="initial.eta.y" valueReference="88" description="Initial east position" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 90 -->
+    <ScalarVariable name="initial.eta.z" valueReference="89" description="Initial down position (+2: 2 m under water)" causality="parameter" variability="fixed">
+      <Real unit="m" start="2.0"/>
+    </ScalarVariable>
+    <!-- index 91 -->
+    <ScalarVariable name="initial.eta.phi" valueReference="90" description="Initial roll angle (|phi| &lt; 90 deg, where T of eq 2 is regular)" causality="parameter" variability="fixed">
+      <Real unit="rad" min="-1.5" max="1.5" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 92 -->
+    <ScalarVariable name="initial.eta.theta" valueReference="91" description="Initial pitch angle" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0.698"/>
+    </ScalarVariable>
+    <!-- index 93 -->
+    <ScalarVariable name="initial.eta.psi" valueReference="92" description="Initial yaw angle" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0.0"/>
+    </ScalarVariable>
     <!-- index 94 -->
-    <ScalarVariable name="initial.nu.w" valueReference="93" description="Initial heave velocity" causality="parameter" variability="fixed">
-      <Real unit="m/s" start="0.1333"/>
+    <ScalarVariable name="initial.nu.u" valueReference="93" description="Initial surge velocity" causality="parameter" variability="fixed">
+      <Real unit="m/s" start="0.169"/>
     </ScalarVariable>
     <!-- index 95 -->
-    <ScalarVariable name="initial.nu.p" valueReference="94" description="Initial roll rate" causality="parameter" variability="fixed">
-      <Real unit="rad/s" start="0.0"/>
+    <ScalarVariable name="initial.nu.v" valueReference="94" description="Initial sway velocity" causality="parameter" variability="fixed">
+      <Real unit="m/s" start="0.0"/>
     </ScalarVariable>
     <!-- index 96 -->
-    <ScalarVariable name="initial.nu.q" valueReference="95" description="Initial pitch rate" causality="parameter" variability="fixed">
-      <Real unit="rad/s" start="0.0"/>
+    <ScalarVariable name="initial.nu.w" valueReference="95" description="Initial heave velocity" causality="parameter" variability="fixed">
+      <Real unit="m/s" start="0.1333"/>
     </ScalarVariable>
     <!-- index 97 -->
-    <ScalarVariable name="initial.nu.r" valueReference="96" description="Initial yaw rate" causality="parameter" variability="fixed">
+    <ScalarVariable name="initial.nu.p" valueReference="96" description="Initial roll rate" causality="parameter" variability="fixed">
       <Real unit="rad/s" start="0.0"/>
     </ScalarVariable>
     <!-- index 98 -->
-    <ScalarVariable name="numerics.hullSlices" valueReference="97" description="Axial hull slices of the immersion, added-mass and drag integrals" causality="parameter" variability="fixed">
-      <Integer min="1" max="4096" start="40"/>
+    <ScalarVariable name="initial.nu.q" valueReference="97" description="Initial pitch rate" causality="parameter" variability="fixed">
+      <Real unit="rad/s" start="0.0"/>
     </ScalarVariable>
     <!-- index 99 -->
-    <ScalarVariable name="numerics.wingStrips" valueReference="98" description="Span strips per wing" causality="parameter" variability="fixed">
-      <Integer min="1" max="4096" start="6"/>
+    <ScalarVariable name="initial.nu.r" valueReference="98" description="Initial yaw rate" causality="parameter" variability="fixed">
+      <Real unit="rad/s" start="0.0"/>
     </ScalarVariable>
     <!-- index 100 -->
     <ScalarVariable name="numerics.panelAxial" valueReference="99" description="Froude-Krylov panel mesh: panels along the hull" causality="parameter" variability="fixed">

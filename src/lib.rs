@@ -4,4 +4,6 @@
 //! 12(1), 60. Equation numbers "(eq N)" are the paper's.
 
 pub mod control;
+#[cfg(feature = "cli")]
+pub mod master;
 pub mod physics;

@@ -25,12 +25,20 @@ struct FmuCrate {
     documentation: fn() -> String,
 }
 
-const FMUS: &[FmuCrate] = &[FmuCrate {
-    package: "uaav-plant",
-    model_identifier: uaav_plant::MODEL_IDENTIFIER,
-    model_description: uaav_plant::model_description_xml,
-    documentation: uaav_plant::documentation_html,
-}];
+const FMUS: &[FmuCrate] = &[
+    FmuCrate {
+        package: "uaav-plant",
+        model_identifier: uaav_plant::MODEL_IDENTIFIER,
+        model_description: uaav_plant::model_description_xml,
+        documentation: uaav_plant::documentation_html,
+    },
+    FmuCrate {
+        package: "uaav-controller",
+        model_identifier: uaav_controller::MODEL_IDENTIFIER,
+        model_description: uaav_controller::model_description_xml,
+        documentation: uaav_controller::documentation_html,
+    },
+];
 
 fn main() {
     if let Err(e) = run() {

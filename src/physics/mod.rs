@@ -10,6 +10,7 @@
 //! - [`plant`]: [`Plant`], the right-hand side and the step.
 //! - [`disturbance`]: synthetic (eq 30), wind (eq 6), waves (eq 7-11).
 
+pub mod declaration;
 pub mod disturbance;
 pub mod geometry;
 pub mod hydro;

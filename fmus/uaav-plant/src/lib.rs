@@ -7,8 +7,8 @@
 //! the [`Model`] implementation that steps [`Plant`].
 
 use fmi2_export::{
-    export_fmi2, Causality, DefaultExperiment, Initial, Log, Model, ModelError, ModelInfo,
-    UnitDefinition, Value, Variability, Variable,
+    export_fmi2, Causality, DefaultExperiment, Initial, Log, Model, ModelError, ModelInfo, Value,
+    Variability, Variable,
 };
 use nalgebra::Vector6;
 use serde::{Deserialize, Serialize};
@@ -163,154 +163,6 @@ pub fn documentation_html() -> String {
 // ---------------------------------------------------------------------------
 // The declaration.
 
-const SI: [i32; 8] = [0; 8];
-const fn si(kg: i32, m: i32, s: i32, rad: i32) -> [i32; 8] {
-    let mut b = SI;
-    b[0] = kg;
-    b[1] = m;
-    b[2] = s;
-    b[7] = rad;
-    b
-}
-
-static UNITS: &[UnitDefinition] = &[
-    UnitDefinition {
-        name: "1",
-        base: SI,
-        display: &[],
-    },
-    UnitDefinition {
-        name: "m",
-        base: si(0, 1, 0, 0),
-        display: &[],
-    },
-    UnitDefinition {
-        name: "s",
-        base: si(0, 0, 1, 0),
-        display: &[],
-    },
-    UnitDefinition {
-        name: "kg",
-        base: si(1, 0, 0, 0),
-        display: &[],
-    },
-    UnitDefinition {
-        name: "rad",
-        base: si(0, 0, 0, 1),
-        display: &[("deg", 57.295_779_513_082_32, 0.0)],
-    },
-    UnitDefinition {
-        name: "m/s",
-        base: si(0, 1, -1, 0),
-        display: &[],
-    },
-    UnitDefinition {
-        name: "rad/s",
-        base: si(0, 0, -1, 1),
-        display: &[("deg/s", 57.295_779_513_082_32, 0.0)],
-    },
-    UnitDefinition {
-        name: "m/s2",
-        base: si(0, 1, -2, 0),
-        display: &[],
-    },
-    UnitDefinition {
-        name: "N",
-        base: si(1, 1, -2, 0),
-        display: &[],
-    },
-    UnitDefinition {
-        name: "N.m",
-        base: si(1, 2, -2, 0),
-        display: &[],
-    },
-    UnitDefinition {
-        name: "kg.m2",
-        base: si(1, 2, 0, 0),
-        display: &[],
-    },
-    UnitDefinition {
-        name: "kg/m3",
-        base: si(1, -3, 0, 0),
-        display: &[],
-    },
-    UnitDefinition {
-        name: "N.s/m",
-        base: si(1, 0, -1, 0),
-        display: &[],
-    },
-    UnitDefinition {
-        name: "N.m.s",
-        base: si(1, 2, -1, 0),
-        display: &[],
-    },
-    UnitDefinition {
-        name: "N.s2/m2",
-        base: si(1, -1, 0, 0),
-        display: &[],
-    },
-];
-
-/// A Real parameter bound to a place in [`UaavPlant`].
-macro_rules! real {
-    ($name:literal, $var:ident, $unit:literal, $min:expr, $max:expr, $desc:literal, |$m:ident| $place:expr) => {
-        Variable {
-            name: $name,
-            description: $desc,
-            causality: Causality::Parameter,
-            variability: Variability::$var,
-            initial: None,
-            value: Value::Real {
-                unit: Some($unit),
-                display_unit: None,
-                min: $min,
-                max: $max,
-                get: |$m: &UaavPlant| $place,
-                set: Some(|$m: &mut UaavPlant, v: f64| $place = v),
-            },
-            depends_on: &[],
-        }
-    };
-}
-
-/// A fixed Integer parameter (a mesh resolution) bound to a `usize` field.
-macro_rules! count {
-    ($name:literal, $min:expr, $desc:literal, |$m:ident| $place:expr) => {
-        Variable {
-            name: $name,
-            description: $desc,
-            causality: Causality::Parameter,
-            variability: Variability::Fixed,
-            initial: None,
-            value: Value::Integer {
-                min: Some($min),
-                max: Some(uaav::physics::params::MAX_RESOLUTION as i32),
-                get: |$m: &UaavPlant| $place as i32,
-                set: Some(|$m: &mut UaavPlant, v: i32| $place = v as usize),
-            },
-            depends_on: &[],
-        }
-    };
-}
-
-/// A Boolean parameter.
-macro_rules! switch {
-    ($name:literal, $var:ident, $desc:literal, |$m:ident| $place:expr) => {
-        Variable {
-            name: $name,
-            description: $desc,
-            causality: Causality::Parameter,
-            variability: Variability::$var,
-            initial: None,
-            value: Value::Boolean {
-                get: |$m: &UaavPlant| $place,
-                set: Some(|$m: &mut UaavPlant, v: bool| $place = v),
-            },
-            depends_on: &[],
-        }
-    };
-}
-
 /// A Real input (held over the step).
 macro_rules! input {
     ($name:literal, $unit:literal, $desc:literal, $i:expr) => {
@@ -355,132 +207,97 @@ macro_rules! output {
     };
 }
 
-const NONNEG: Option<f64> = Some(0.0);
+/// Builds [`VARIABLES`]: the interface of SPEC 5, then the shared vehicle
+/// parameters ([`uaav::vehicle_parameters!`]) and the plant's own (`$own`).
+macro_rules! declare_variables {
+    ([$($own:tt),* $(,)?], [$($shared:tt),* $(,)?]) => {
+        /// Every variable of UaavPlant, in value-reference order (vr = index + 1).
+        pub static VARIABLES: &[Variable<UaavPlant>] = &[
+        // --- interface of SPEC 5: outputs -------------------------------------
+        output!("eta.x", "m", "North position of the body origin (NED)", |m| m.x[0]),
+        output!("eta.y", "m", "East position of the body origin (NED)", |m| m.x[1]),
+        output!("eta.z", "m", "Down position of the body origin (NED, z > 0 is under water)", |m| m.x[2]),
+        output!("eta.phi", "rad", "Roll angle (rotation order of eq 2: R = Rz(psi) Rx(phi) Ry(theta))", |m| m.x[3]),
+        output!("eta.theta", "rad", "Pitch angle, positive nose up (eq 2)", |m| m.x[4]),
+        output!("eta.psi", "rad", "Yaw angle (eq 2)", |m| m.x[5]),
+        output!("nu.u", "m/s", "Surge velocity, body x", |m| m.x[6]),
+        output!("nu.v", "m/s", "Sway velocity, body y", |m| m.x[7]),
+        output!("nu.w", "m/s", "Heave velocity, body z", |m| m.x[8]),
+        output!("nu.p", "rad/s", "Roll rate", |m| m.x[9]),
+        output!("nu.q", "rad/s", "Pitch rate", |m| m.x[10]),
+        output!("nu.r", "rad/s", "Yaw rate", |m| m.x[11]),
+        output!("height", "m", "Height of the body origin above the calm surface, -eta.z (the paper's z)", |m| -m.x[2]),
+        output!("immersion", "1", "Immersion ratio lambda: submerged volume / total volume (hull and wings)", |m| m.immersion),
+        Variable {
+            name: "phase",
+            description: "Medium phase (paper 5.1): 1 fully submerged, 2 crossing the surface, 3 fully in air",
+            causality: Causality::Output,
+            variability: Variability::Discrete,
+            initial: Some(Initial::Calculated),
+            value: Value::Integer { min: Some(Phase::Submerged as i32), max: Some(Phase::Air as i32), get: |m| m.phase, set: None },
+            depends_on: &[],
+        },
+        output!("disturbance.X", "N", "Applied disturbance, surge force: synthetic (eq 30) + wind (eq 6) + wave Froude-Krylov (eq 10)", |m| m.disturbance[0]),
+        output!("disturbance.Y", "N", "Applied disturbance, sway force", |m| m.disturbance[1]),
+        output!("disturbance.Z", "N", "Applied disturbance, heave force", |m| m.disturbance[2]),
+        output!("disturbance.K", "N.m", "Applied disturbance, roll moment about the body origin", |m| m.disturbance[3]),
+        output!("disturbance.M", "N.m", "Applied disturbance, pitch moment about the body origin (eq 11 for waves)", |m| m.disturbance[4]),
+        output!("disturbance.N", "N.m", "Applied disturbance, yaw moment about the body origin", |m| m.disturbance[5]),
+        output!("waveElevation", "m", "Free-surface elevation at the body origin, positive up (eq 8)", |m| m.wave_elevation),
+        // --- interface of SPEC 5: inputs --------------------------------------
+        input!("tau.X", "N", "Control surge force, body x", 0),
+        input!("tau.Y", "N", "Control sway force, body y", 1),
+        input!("tau.Z", "N", "Control heave force, body z", 2),
+        input!("tau.K", "N.m", "Control roll moment", 3),
+        input!("tau.M", "N.m", "Control pitch moment", 4),
+        input!("tau.N", "N.m", "Control yaw moment", 5),
+            $(uaav::parameter_variable!(UaavPlant, [params], "", $shared),)*
+            $(uaav::parameter_variable!(UaavPlant, [params], "", $own),)*
+        ];
+    };
+}
 
-/// Every variable of UaavPlant, in value-reference order (vr = index + 1).
-pub static VARIABLES: &[Variable<UaavPlant>] = &[
-    // --- interface of SPEC 5: outputs -------------------------------------
-    output!("eta.x", "m", "North position of the body origin (NED)", |m| m.x[0]),
-    output!("eta.y", "m", "East position of the body origin (NED)", |m| m.x[1]),
-    output!("eta.z", "m", "Down position of the body origin (NED, z > 0 is under water)", |m| m.x[2]),
-    output!("eta.phi", "rad", "Roll angle (rotation order of eq 2: R = Rz(psi) Rx(phi) Ry(theta))", |m| m.x[3]),
-    output!("eta.theta", "rad", "Pitch angle, positive nose up (eq 2)", |m| m.x[4]),
-    output!("eta.psi", "rad", "Yaw angle (eq 2)", |m| m.x[5]),
-    output!("nu.u", "m/s", "Surge velocity, body x", |m| m.x[6]),
-    output!("nu.v", "m/s", "Sway velocity, body y", |m| m.x[7]),
-    output!("nu.w", "m/s", "Heave velocity, body z", |m| m.x[8]),
-    output!("nu.p", "rad/s", "Roll rate", |m| m.x[9]),
-    output!("nu.q", "rad/s", "Pitch rate", |m| m.x[10]),
-    output!("nu.r", "rad/s", "Yaw rate", |m| m.x[11]),
-    output!("height", "m", "Height of the body origin above the calm surface, -eta.z (the paper's z)", |m| -m.x[2]),
-    output!("immersion", "1", "Immersion ratio lambda: submerged volume / total volume (hull and wings)", |m| m.immersion),
-    Variable {
-        name: "phase",
-        description: "Medium phase (paper 5.1): 1 fully submerged, 2 crossing the surface, 3 fully in air",
-        causality: Causality::Output,
-        variability: Variability::Discrete,
-        initial: Some(Initial::Calculated),
-        value: Value::Integer { min: Some(Phase::Submerged as i32), max: Some(Phase::Air as i32), get: |m| m.phase, set: None },
-        depends_on: &[],
-    },
-    output!("disturbance.X", "N", "Applied disturbance, surge force: synthetic (eq 30) + wind (eq 6) + wave Froude-Krylov (eq 10)", |m| m.disturbance[0]),
-    output!("disturbance.Y", "N", "Applied disturbance, sway force", |m| m.disturbance[1]),
-    output!("disturbance.Z", "N", "Applied disturbance, heave force", |m| m.disturbance[2]),
-    output!("disturbance.K", "N.m", "Applied disturbance, roll moment about the body origin", |m| m.disturbance[3]),
-    output!("disturbance.M", "N.m", "Applied disturbance, pitch moment about the body origin (eq 11 for waves)", |m| m.disturbance[4]),
-    output!("disturbance.N", "N.m", "Applied disturbance, yaw moment about the body origin", |m| m.disturbance[5]),
-    output!("waveElevation", "m", "Free-surface elevation at the body origin, positive up (eq 8)", |m| m.wave_elevation),
-    // --- interface of SPEC 5: inputs --------------------------------------
-    input!("tau.X", "N", "Control surge force, body x", 0),
-    input!("tau.Y", "N", "Control sway force, body y", 1),
-    input!("tau.Z", "N", "Control heave force, body z", 2),
-    input!("tau.K", "N.m", "Control roll moment", 3),
-    input!("tau.M", "N.m", "Control pitch moment", 4),
-    input!("tau.N", "N.m", "Control yaw moment", 5),
-    // --- vehicle ----------------------------------------------------------
-    real!("vehicle.mass", Fixed, "kg", NONNEG, None, "Mass m (eq 4)", |m| m.params.vehicle.mass),
-    real!("vehicle.Ix", Fixed, "kg.m2", NONNEG, None, "Moment of inertia about body x, about the body origin (eq 4)", |m| m.params.vehicle.i_x),
-    real!("vehicle.Iy", Fixed, "kg.m2", NONNEG, None, "Moment of inertia about body y (eq 4)", |m| m.params.vehicle.i_y),
-    real!("vehicle.Iz", Fixed, "kg.m2", NONNEG, None, "Moment of inertia about body z (eq 4)", |m| m.params.vehicle.i_z),
-    real!("vehicle.Ixy", Fixed, "kg.m2", None, None, "Product of inertia I_xy (enters eq 4 as -I_xy)", |m| m.params.vehicle.i_xy),
-    real!("vehicle.Ixz", Fixed, "kg.m2", None, None, "Product of inertia I_xz (enters eq 4 as -I_xz)", |m| m.params.vehicle.i_xz),
-    real!("vehicle.Iyz", Fixed, "kg.m2", None, None, "Product of inertia I_yz (enters eq 4 as -I_yz)", |m| m.params.vehicle.i_yz),
-    real!("vehicle.xG", Fixed, "m", None, None, "Centre of gravity x_G from the body origin", |m| m.params.vehicle.x_g),
-    real!("vehicle.yG", Fixed, "m", None, None, "Centre of gravity y_G from the body origin", |m| m.params.vehicle.y_g),
-    real!("vehicle.zG", Fixed, "m", None, None, "Centre of gravity z_G from the body origin (positive below the hull axis)", |m| m.params.vehicle.z_g),
-    real!("vehicle.radius", Fixed, "m", NONNEG, None, "Hull radius R", |m| m.params.vehicle.radius),
-    real!("vehicle.lu", Fixed, "m", NONNEG, None, "l_u: body origin to the nose end of the hull", |m| m.params.vehicle.l_u),
-    real!("vehicle.ld", Fixed, "m", NONNEG, None, "l_d: body origin to the tail end of the hull", |m| m.params.vehicle.l_d),
-    real!("vehicle.wingSpan", Fixed, "m", NONNEG, None, "Wing span tip to tip, including the part inside the hull (<= 2R: no wings)", |m| m.params.vehicle.wing_span),
-    real!("vehicle.wingChord", Fixed, "m", NONNEG, None, "Wing chord", |m| m.params.vehicle.wing_chord),
-    real!("vehicle.wingThickness", Fixed, "m", NONNEG, None, "Wing thickness", |m| m.params.vehicle.wing_thickness),
-    real!("vehicle.wingX", Fixed, "m", None, None, "Body x of the wing mid-chord line", |m| m.params.vehicle.wing_x),
-    real!("vehicle.wingZ", Fixed, "m", None, None, "Body z of the wing mid-plane", |m| m.params.vehicle.wing_z),
-    real!("vehicle.addedMassSurge", Fixed, "1", NONNEG, None, "Surge added mass as a fraction of the displaced mass of the wetted hull", |m| m.params.vehicle.added_mass_surge),
-    real!("vehicle.cdAxial", Fixed, "1", NONNEG, None, "Axial drag coefficient of the hull on its frontal area pi R^2", |m| m.params.vehicle.cd_axial),
-    real!("vehicle.cdCrossflow", Fixed, "1", NONNEG, None, "Cross-flow drag coefficient of the hull on its diameter, per unit length", |m| m.params.vehicle.cd_crossflow),
-    real!("vehicle.wingCd0", Fixed, "1", NONNEG, None, "Wing zero-lift drag coefficient C_D0", |m| m.params.vehicle.wing_cd0),
-    real!("vehicle.wingCd90", Fixed, "1", NONNEG, None, "Wing flat-plate drag at 90 deg angle of attack (C_D90 sin^2 alpha)", |m| m.params.vehicle.wing_cd90),
-    real!("vehicle.wingOswald", Fixed, "1", NONNEG, Some(1.0), "Oswald efficiency e of the induced drag C_L^2/(pi e AR)", |m| m.params.vehicle.wing_oswald),
-    real!("vehicle.wingLiftScale", Fixed, "1", NONNEG, None, "Factor on the lift-curve slope 2 pi AR/(AR + 2); 0 switches lift off", |m| m.params.vehicle.wing_lift_scale),
-    real!("vehicle.linearDampingWater.u", Fixed, "N.s/m", NONNEG, None, "Linear surge damping in water", |m| m.params.vehicle.linear_damping_water[0]),
-    real!("vehicle.linearDampingWater.v", Fixed, "N.s/m", NONNEG, None, "Linear sway damping in water", |m| m.params.vehicle.linear_damping_water[1]),
-    real!("vehicle.linearDampingWater.w", Fixed, "N.s/m", NONNEG, None, "Linear heave damping in water", |m| m.params.vehicle.linear_damping_water[2]),
-    real!("vehicle.linearDampingWater.p", Fixed, "N.m.s", NONNEG, None, "Linear roll damping in water", |m| m.params.vehicle.linear_damping_water[3]),
-    real!("vehicle.linearDampingWater.q", Fixed, "N.m.s", NONNEG, None, "Linear pitch damping in water", |m| m.params.vehicle.linear_damping_water[4]),
-    real!("vehicle.linearDampingWater.r", Fixed, "N.m.s", NONNEG, None, "Linear yaw damping in water", |m| m.params.vehicle.linear_damping_water[5]),
-    real!("vehicle.linearDampingAir.u", Fixed, "N.s/m", NONNEG, None, "Linear surge damping in air (blended with water by lambda)", |m| m.params.vehicle.linear_damping_air[0]),
-    real!("vehicle.linearDampingAir.v", Fixed, "N.s/m", NONNEG, None, "Linear sway damping in air", |m| m.params.vehicle.linear_damping_air[1]),
-    real!("vehicle.linearDampingAir.w", Fixed, "N.s/m", NONNEG, None, "Linear heave damping in air", |m| m.params.vehicle.linear_damping_air[2]),
-    real!("vehicle.linearDampingAir.p", Fixed, "N.m.s", NONNEG, None, "Linear roll damping in air", |m| m.params.vehicle.linear_damping_air[3]),
-    real!("vehicle.linearDampingAir.q", Fixed, "N.m.s", NONNEG, None, "Linear pitch damping in air", |m| m.params.vehicle.linear_damping_air[4]),
-    real!("vehicle.linearDampingAir.r", Fixed, "N.m.s", NONNEG, None, "Linear yaw damping in air", |m| m.params.vehicle.linear_damping_air[5]),
-    // --- environment ------------------------------------------------------
-    real!("environment.rhoWater", Fixed, "kg/m3", NONNEG, None, "Water density rho_w", |m| m.params.environment.rho_water),
-    real!("environment.rhoAir", Fixed, "kg/m3", NONNEG, None, "Air density rho_air", |m| m.params.environment.rho_air),
-    real!("environment.gravity", Fixed, "m/s2", NONNEG, None, "Gravitational acceleration g", |m| m.params.environment.gravity),
-    // --- synthetic load (eq 30) -------------------------------------------
-    switch!("synthetic.enabled", Tunable, "Apply the synthetic disturbance of eq 30", |m| m.params.synthetic.enabled),
-    real!("synthetic.scale", Tunable, "1", None, None, "Overall factor on the eq 30 loads", |m| m.params.synthetic.scale),
-    // --- wind (eq 6) --------------------------------------------------------
-    switch!("wind.enabled", Tunable, "Apply the wind load of eq 6 (on the emerged fraction)", |m| m.params.wind.enabled),
-    real!("wind.velocity.x", Tunable, "m/s", None, None, "Wind velocity v_w, north component (earth frame)", |m| m.params.wind.velocity[0]),
-    real!("wind.velocity.y", Tunable, "m/s", None, None, "Wind velocity v_w, east component", |m| m.params.wind.velocity[1]),
-    real!("wind.velocity.z", Tunable, "m/s", None, None, "Wind velocity v_w, down component", |m| m.params.wind.velocity[2]),
-    real!("wind.drag.x", Tunable, "N.s2/m2", NONNEG, None, "Wind drag coefficient C_d,wind along body x", |m| m.params.wind.drag[0]),
-    real!("wind.drag.y", Tunable, "N.s2/m2", NONNEG, None, "Wind drag coefficient along body y", |m| m.params.wind.drag[1]),
-    real!("wind.drag.z", Tunable, "N.s2/m2", NONNEG, None, "Wind drag coefficient along body z", |m| m.params.wind.drag[2]),
-    real!("wind.rWp.x", Tunable, "m", None, None, "Centre of wind pressure r_wp, body x", |m| m.params.wind.r_wp[0]),
-    real!("wind.rWp.y", Tunable, "m", None, None, "Centre of wind pressure r_wp, body y", |m| m.params.wind.r_wp[1]),
-    real!("wind.rWp.z", Tunable, "m", None, None, "Centre of wind pressure r_wp, body z", |m| m.params.wind.r_wp[2]),
-    // --- waves (eq 7-11) -------------------------------------------------------
-    switch!("waves.enabled", Fixed, "Apply the regular Airy wave (Froude-Krylov load of eq 10, 11; the wetted volume follows the elevation)", |m| m.params.waves.enabled),
-    real!("waves.amplitude", Fixed, "m", NONNEG, None, "Wave amplitude zeta_a (eq 7, 8)", |m| m.params.waves.amplitude),
-    real!("waves.omega", Fixed, "rad/s", NONNEG, None, "Wave circular frequency omega_w; k = omega^2/g (deep water)", |m| m.params.waves.omega),
-    real!("waves.heading", Fixed, "rad", None, None, "Propagation direction beta, from north towards east", |m| m.params.waves.heading),
-    // --- initial state (SPEC 6) -----------------------------------------------
-    real!("initial.eta.x", Fixed, "m", None, None, "Initial north position", |m| m.params.initial.eta[0]),
-    real!("initial.eta.y", Fixed, "m", None, None, "Initial east position", |m| m.params.initial.eta[1]),
-    real!("initial.eta.z", Fixed, "m", None, None, "Initial down position (+2: 2 m under water)", |m| m.params.initial.eta[2]),
-    real!("initial.eta.phi", Fixed, "rad", Some(-1.5), Some(1.5), "Initial roll angle (|phi| < 90 deg, where T of eq 2 is regular)", |m| m.params.initial.eta[3]),
-    real!("initial.eta.theta", Fixed, "rad", None, None, "Initial pitch angle", |m| m.params.initial.eta[4]),
-    real!("initial.eta.psi", Fixed, "rad", None, None, "Initial yaw angle", |m| m.params.initial.eta[5]),
-    real!("initial.nu.u", Fixed, "m/s", None, None, "Initial surge velocity", |m| m.params.initial.nu[0]),
-    real!("initial.nu.v", Fixed, "m/s", None, None, "Initial sway velocity", |m| m.params.initial.nu[1]),
-    real!("initial.nu.w", Fixed, "m/s", None, None, "Initial heave velocity", |m| m.params.initial.nu[2]),
-    real!("initial.nu.p", Fixed, "rad/s", None, None, "Initial roll rate", |m| m.params.initial.nu[3]),
-    real!("initial.nu.q", Fixed, "rad/s", None, None, "Initial pitch rate", |m| m.params.initial.nu[4]),
-    real!("initial.nu.r", Fixed, "rad/s", None, None, "Initial yaw rate", |m| m.params.initial.nu[5]),
-    // --- numerics ----------------------------------------------------------
-    count!("numerics.hullSlices", 1, "Axial hull slices of the immersion, added-mass and drag integrals", |m| m.params.numerics.hull_slices),
-    count!("numerics.wingStrips", 1, "Span strips per wing", |m| m.params.numerics.wing_strips),
-    count!("numerics.panelAxial", 1, "Froude-Krylov panel mesh: panels along the hull", |m| m.params.numerics.panel_axial),
-    count!("numerics.panelAround", 3, "Froude-Krylov panel mesh: panels around the hull", |m| m.params.numerics.panel_around),
-    count!("numerics.panelSpan", 1, "Froude-Krylov panel mesh: panels along each wing's span", |m| m.params.numerics.panel_span),
-    real!("numerics.rtol", Fixed, "1", NONNEG, None, "Relative tolerance of the Dormand-Prince 5(4) integrator", |m| m.params.numerics.rtol),
-    real!("numerics.atol", Fixed, "1", NONNEG, None, "Absolute tolerance of the integrator, in state units", |m| m.params.numerics.atol),
-    real!("numerics.maxStep", Fixed, "s", NONNEG, None, "Largest internal integration step", |m| m.params.numerics.max_step),
-];
+uaav::vehicle_parameters!(declare_variables!([
+        // --- synthetic load (eq 30) -------------------------------------------
+        (switch, "synthetic.enabled", Tunable, "Apply the synthetic disturbance of eq 30", [synthetic.enabled]),
+        (real, "synthetic.scale", Tunable, "1", None, None, "Overall factor on the eq 30 loads", [synthetic.scale]),
+        // --- wind (eq 6) --------------------------------------------------------
+        (switch, "wind.enabled", Tunable, "Apply the wind load of eq 6 (on the emerged fraction)", [wind.enabled]),
+        (real, "wind.velocity.x", Tunable, "m/s", None, None, "Wind velocity v_w, north component (earth frame)", [wind.velocity[0]]),
+        (real, "wind.velocity.y", Tunable, "m/s", None, None, "Wind velocity v_w, east component", [wind.velocity[1]]),
+        (real, "wind.velocity.z", Tunable, "m/s", None, None, "Wind velocity v_w, down component", [wind.velocity[2]]),
+        (real, "wind.drag.x", Tunable, "N.s2/m2", Some(0.0), None, "Wind drag coefficient C_d,wind along body x", [wind.drag[0]]),
+        (real, "wind.drag.y", Tunable, "N.s2/m2", Some(0.0), None, "Wind drag coefficient along body y", [wind.drag[1]]),
+        (real, "wind.drag.z", Tunable, "N.s2/m2", Some(0.0), None, "Wind drag coefficient along body z", [wind.drag[2]]),
+        (real, "wind.rWp.x", Tunable, "m", None, None, "Centre of wind pressure r_wp, body x", [wind.r_wp[0]]),
+        (real, "wind.rWp.y", Tunable, "m", None, None, "Centre of wind pressure r_wp, body y", [wind.r_wp[1]]),
+        (real, "wind.rWp.z", Tunable, "m", None, None, "Centre of wind pressure r_wp, body z", [wind.r_wp[2]]),
+        // --- waves (eq 7-11) -------------------------------------------------------
+        (switch, "waves.enabled", Fixed, "Apply the regular Airy wave (Froude-Krylov load of eq 10, 11; the wetted volume follows the elevation)", [waves.enabled]),
+        (real, "waves.amplitude", Fixed, "m", Some(0.0), None, "Wave amplitude zeta_a (eq 7, 8)", [waves.amplitude]),
+        (real, "waves.omega", Fixed, "rad/s", Some(0.0), None, "Wave circular frequency omega_w; k = omega^2/g (deep water)", [waves.omega]),
+        (real, "waves.heading", Fixed, "rad", None, None, "Propagation direction beta, from north towards east", [waves.heading]),
+        // --- initial state (SPEC 6) -----------------------------------------------
+        (real, "initial.eta.x", Fixed, "m", None, None, "Initial north position", [initial.eta[0]]),
+        (real, "initial.eta.y", Fixed, "m", None, None, "Initial east position", [initial.eta[1]]),
+        (real, "initial.eta.z", Fixed, "m", None, None, "Initial down position (+2: 2 m under water)", [initial.eta[2]]),
+        (real, "initial.eta.phi", Fixed, "rad", Some(-1.5), Some(1.5), "Initial roll angle (|phi| < 90 deg, where T of eq 2 is regular)", [initial.eta[3]]),
+        (real, "initial.eta.theta", Fixed, "rad", None, None, "Initial pitch angle", [initial.eta[4]]),
+        (real, "initial.eta.psi", Fixed, "rad", None, None, "Initial yaw angle", [initial.eta[5]]),
+        (real, "initial.nu.u", Fixed, "m/s", None, None, "Initial surge velocity", [initial.nu[0]]),
+        (real, "initial.nu.v", Fixed, "m/s", None, None, "Initial sway velocity", [initial.nu[1]]),
+        (real, "initial.nu.w", Fixed, "m/s", None, None, "Initial heave velocity", [initial.nu[2]]),
+        (real, "initial.nu.p", Fixed, "rad/s", None, None, "Initial roll rate", [initial.nu[3]]),
+        (real, "initial.nu.q", Fixed, "rad/s", None, None, "Initial pitch rate", [initial.nu[4]]),
+        (real, "initial.nu.r", Fixed, "rad/s", None, None, "Initial yaw rate", [initial.nu[5]]),
+        // --- numerics ----------------------------------------------------------
+        (count, "numerics.panelAxial", 1, "Froude-Krylov panel mesh: panels along the hull", [numerics.panel_axial]),
+        (count, "numerics.panelAround", 3, "Froude-Krylov panel mesh: panels around the hull", [numerics.panel_around]),
+        (count, "numerics.panelSpan", 1, "Froude-Krylov panel mesh: panels along each wing's span", [numerics.panel_span]),
+        (real, "numerics.rtol", Fixed, "1", Some(0.0), None, "Relative tolerance of the Dormand-Prince 5(4) integrator", [numerics.rtol]),
+        (real, "numerics.atol", Fixed, "1", Some(0.0), None, "Absolute tolerance of the integrator, in state units", [numerics.atol]),
+        (real, "numerics.maxStep", Fixed, "s", Some(0.0), None, "Largest internal integration step", [numerics.max_step]),
+]));
 
 static INFO: ModelInfo<UaavPlant> = ModelInfo {
     model_identifier: MODEL_IDENTIFIER,
@@ -496,7 +313,7 @@ static INFO: ModelInfo<UaavPlant> = ModelInfo {
         tolerance: None,
         step_size: 1e-3,
     },
-    units: UNITS,
+    units: uaav::unit_definitions!(),
     log_categories: &[],
     variables: VARIABLES,
 };

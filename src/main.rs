@@ -1,0 +1,111 @@
+//! `uaav`: the project's command line.
+//!
+//! `uaav run FILE.ssp [--stop T] [--step H] [--scheme gauss-seidel|jacobi]
+//! [--set COMPONENT.VARIABLE=VALUE]... --out DIR` co-simulates the FMI 2.0
+//! Co-Simulation FMUs of an SSP package (see [`uaav::master`]) and writes
+//! `DIR/results.csv` and `DIR/summary.json`.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand, ValueEnum};
+use uaav::master::{self, RunConfig, Scheme, StartValue};
+
+/// Command line of `uaav`.
+#[derive(Parser, Debug)]
+#[command(name = "uaav", version, about = "UAAV co-simulation tools")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+/// Subcommands.
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Co-simulate the FMUs of an SSP 1.0 package.
+    Run(RunArgs),
+}
+
+/// Coupling scheme on the command line.
+#[derive(ValueEnum, Clone, Copy, Debug)]
+enum SchemeArg {
+    /// Inputs set in the order of the feedthrough graph (no delay).
+    GaussSeidel,
+    /// All outputs sampled first, then all inputs set (one-step delay
+    /// through direct feedthrough).
+    Jacobi,
+}
+
+/// Arguments of `uaav run`.
+#[derive(clap::Args, Debug)]
+struct RunArgs {
+    /// The SSP package (.ssp).
+    ssp: PathBuf,
+    /// Start time in s [default: the SSP's DefaultExperiment, else 0].
+    #[arg(long)]
+    start: Option<f64>,
+    /// Stop time in s [default: the SSP's DefaultExperiment].
+    #[arg(long)]
+    stop: Option<f64>,
+    /// Communication step in s [default: the SSP's, else the FMUs' smallest].
+    #[arg(long)]
+    step: Option<f64>,
+    /// Coupling scheme.
+    #[arg(long, value_enum, default_value = "gauss-seidel")]
+    scheme: SchemeArg,
+    /// Start value COMPONENT.VARIABLE=VALUE, set before initialization
+    /// (repeatable; the component name is the part before the first dot).
+    #[arg(long = "set", value_name = "COMPONENT.VARIABLE=VALUE")]
+    set: Vec<StartValue>,
+    /// Output directory for results.csv and summary.json.
+    #[arg(long)]
+    out: PathBuf,
+    /// No progress bar.
+    #[arg(long, short)]
+    quiet: bool,
+}
+
+fn run(args: RunArgs) -> Result<(), master::MasterError> {
+    let config = RunConfig {
+        ssp: args.ssp.clone(),
+        start: args.start,
+        stop: args.stop,
+        step: args.step,
+        scheme: match args.scheme {
+            SchemeArg::GaussSeidel => Scheme::GaussSeidel,
+            SchemeArg::Jacobi => Scheme::Jacobi,
+        },
+        set: args.set,
+        progress: !args.quiet,
+    };
+    let result = master::run(&config)?;
+    master::output::write(&result, &args.ssp, &args.out)?;
+    for w in &result.warnings {
+        eprintln!("uaav run: warning: {w}");
+    }
+    println!(
+        "uaav run: {} components, {} connections, {} steps of {} s ({}) in {:.3} s -> {}",
+        result.components.len(),
+        result.connection_order.len(),
+        result.steps,
+        result.step,
+        result.scheme.as_str(),
+        result.wall_time_s,
+        args.out.display()
+    );
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let outcome = match cli.command {
+        Command::Run(args) => run(args),
+    };
+    match outcome {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("uaav: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

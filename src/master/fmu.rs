@@ -1,0 +1,258 @@
+//! One FMI 2.0 Co-Simulation instance, loaded with the `fmi` crate, whose
+//! every call is checked: a status of fmi2Discard, fmi2Error or fmi2Fatal
+//! becomes a [`MasterError::Fmi`] naming the component, the function, the
+//! simulation time and what the FMU logged.
+//!
+//! The FMU's logger callback (fmi-sys forwards it to the `log` crate) is
+//! captured per thread ([`install_log_capture`]): the messages logged
+//! during the failing call are attached to the error.
+
+use std::cell::RefCell;
+use std::ffi::CString;
+use std::io::Cursor;
+
+use fmi::fmi2::import::Fmi2Import;
+use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
+use fmi::fmi2::{Fmi2Error, Fmi2Res};
+
+use super::model::{Causality, ModelDescription, VarType};
+use super::MasterError;
+
+/// Messages logged by FMUs on this thread, at most [`LOG_KEEP`].
+const LOG_KEEP: usize = 64;
+
+thread_local! {
+    static CAPTURED: RefCell<Vec<String>> = const { RefCell::new(Vec::new()) };
+}
+
+/// A `log::Log` that keeps the FMUs' messages of the calling thread.
+struct Capture;
+
+impl log::Log for Capture {
+    fn enabled(&self, _: &log::Metadata<'_>) -> bool {
+        true
+    }
+
+    fn log(&self, record: &log::Record<'_>) {
+        // fmi-sys logs FMU messages with the instance name as target.
+        if record.module_path() != Some("logger") {
+            return;
+        }
+        let line = format!(
+            "[{}] {}: {}",
+            record.level(),
+            record.target(),
+            record.args()
+        );
+        CAPTURED.with(|c| {
+            let mut c = c.borrow_mut();
+            if c.len() == LOG_KEEP {
+                c.remove(0);
+            }
+            c.push(line);
+        });
+    }
+
+    fn flush(&self) {}
+}
+
+static CAPTURE: Capture = Capture;
+
+/// Installs the capture as the `log` logger, unless the program already has
+/// one (then FMU messages go there and errors carry none).
+pub fn install_log_capture() {
+    if log::set_logger(&CAPTURE).is_ok() {
+        log::set_max_level(log::LevelFilter::Info);
+    }
+}
+
+/// Takes the messages captured on this thread so far.
+fn take_messages() -> Vec<String> {
+    CAPTURED.with(|c| std::mem::take(&mut *c.borrow_mut()))
+}
+
+/// A loaded and instantiated FMU.
+pub struct Slave {
+    /// The instance; declared first so that it is freed before the
+    /// extracted FMU directory is removed.
+    instance: InstanceCS,
+    /// The extracted FMU (its temporary directory lives as long as this).
+    _import: Fmi2Import,
+    /// Component name in the system (also the FMI instance name).
+    pub name: String,
+    /// The FMU's modelDescription.xml.
+    pub md: ModelDescription,
+}
+
+fn status_name(e: &Fmi2Error) -> String {
+    match e {
+        Fmi2Error::Discard => "fmi2Discard".into(),
+        Fmi2Error::Error => "fmi2Error".into(),
+        Fmi2Error::Fatal => "fmi2Fatal".into(),
+        other => other.to_string(),
+    }
+}
+
+impl Slave {
+    /// Extracts, loads and instantiates (fmi2Instantiate, Co-Simulation)
+    /// the `.fmu` in `bytes` as component `name`.
+    pub fn load(name: &str, source: &str, bytes: &[u8]) -> Result<Self, MasterError> {
+        let setup = |m: String| MasterError::Setup(format!("component {name} ({source}): {m}"));
+        let md = super::ssp::read_model_description(bytes).map_err(setup)?;
+        if md.fmi_version != "2.0" {
+            return Err(setup(format!("fmiVersion {} is not 2.0", md.fmi_version)));
+        }
+        if md.cs_model_identifier.is_none() {
+            return Err(setup("the FMU has no Co-Simulation interface".into()));
+        }
+        let import: Fmi2Import =
+            fmi::import::new(Cursor::new(bytes)).map_err(|e| setup(e.to_string()))?;
+        take_messages();
+        let instance = import
+            .instantiate_cs(name, false, false)
+            .map_err(|e| MasterError::Fmi {
+                component: name.into(),
+                function: "fmi2Instantiate",
+                time: None,
+                status: e.to_string(),
+                messages: take_messages(),
+            })?;
+        Ok(Self {
+            instance,
+            _import: import,
+            name: name.into(),
+            md,
+        })
+    }
+
+    /// Turns the result of an fmi2 call into the master's error, with the
+    /// messages the FMU logged meanwhile.
+    fn check(
+        &self,
+        function: &'static str,
+        time: Option<f64>,
+        r: Result<Fmi2Res, Fmi2Error>,
+    ) -> Result<(), MasterError> {
+        match r {
+            Ok(Fmi2Res::OK | Fmi2Res::Warning) => Ok(()),
+            Ok(Fmi2Res::Pending) => Err(MasterError::Fmi {
+                component: self.name.clone(),
+                function,
+                time,
+                status: "fmi2Pending (asynchronous steps are not supported)".into(),
+                messages: take_messages(),
+            }),
+            Err(e) => Err(MasterError::Fmi {
+                component: self.name.clone(),
+                function,
+                time,
+                status: status_name(&e),
+                messages: take_messages(),
+            }),
+        }
+    }
+
+    /// fmi2SetupExperiment(start, stop).
+    pub fn setup_experiment(&mut self, start: f64, stop: f64) -> Result<(), MasterError> {
+        let r = self.instance.setup_experiment(None, start, Some(stop));
+        self.check("fmi2SetupExperiment", Some(start), r)
+    }
+
+    /// fmi2EnterInitializationMode.
+    pub fn enter_initialization(&mut self, start: f64) -> Result<(), MasterError> {
+        let r = self.instance.enter_initialization_mode();
+        self.check("fmi2EnterInitializationMode", Some(start), r)
+    }
+
+    /// fmi2ExitInitializationMode.
+    pub fn exit_initialization(&mut self, start: f64) -> Result<(), MasterError> {
+        let r = self.instance.exit_initialization_mode();
+        self.check("fmi2ExitInitializationMode", Some(start), r)
+    }
+
+    /// Sets the start value of variable `var` from its text `value`
+    /// (before initialization). Only parameters and inputs can be set.
+    pub fn set_start(&mut self, var: &str, value: &str, time: f64) -> Result<(), MasterError> {
+        let bad = |m: String| MasterError::Setup(format!("--set {}.{var}={value}: {m}", self.name));
+        let (_, v) = self
+            .md
+            .variable(var)
+            .ok_or_else(|| bad(format!("{} has no variable {var}", self.name)))?;
+        if !matches!(v.causality, Causality::Parameter | Causality::Input) {
+            return Err(bad("only parameters and inputs can be set".into()));
+        }
+        let vr = [v.value_reference];
+        let value = value.trim();
+        let r = match v.var_type {
+            VarType::Real => {
+                let x: f64 = value.parse().map_err(|_| bad("not a number".into()))?;
+                self.instance.set_real(&vr, &[x])
+            }
+            VarType::Integer => {
+                let x: i32 = value.parse().map_err(|_| bad("not an integer".into()))?;
+                self.instance.set_integer(&vr, &[x])
+            }
+            VarType::Boolean => {
+                let x = match value {
+                    "true" | "1" => 1,
+                    "false" | "0" => 0,
+                    _ => return Err(bad("not a Boolean (true, false, 1, 0)".into())),
+                };
+                self.instance.set_boolean(&vr, &[x])
+            }
+            VarType::String => {
+                let s = CString::new(value).map_err(|_| bad("contains NUL".into()))?;
+                self.instance.set_string(&vr, &[s]).map(|()| Fmi2Res::OK)
+            }
+        };
+        self.check("fmi2Set (start value)", Some(time), r)
+    }
+
+    /// fmi2GetReal.
+    pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64], t: f64) -> Result<(), MasterError> {
+        let r = self.instance.get_real(vrs, out);
+        self.check("fmi2GetReal", Some(t), r)
+    }
+
+    /// fmi2GetInteger.
+    pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32], t: f64) -> Result<(), MasterError> {
+        let r = self.instance.get_integer(vrs, out);
+        self.check("fmi2GetInteger", Some(t), r)
+    }
+
+    /// fmi2GetBoolean.
+    pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [i32], t: f64) -> Result<(), MasterError> {
+        let r = self.instance.get_boolean(vrs, out);
+        self.check("fmi2GetBoolean", Some(t), r)
+    }
+
+    /// fmi2SetReal.
+    pub fn set_real(&mut self, vrs: &[u32], v: &[f64], t: f64) -> Result<(), MasterError> {
+        let r = self.instance.set_real(vrs, v);
+        self.check("fmi2SetReal", Some(t), r)
+    }
+
+    /// fmi2SetInteger.
+    pub fn set_integer(&mut self, vrs: &[u32], v: &[i32], t: f64) -> Result<(), MasterError> {
+        let r = self.instance.set_integer(vrs, v);
+        self.check("fmi2SetInteger", Some(t), r)
+    }
+
+    /// fmi2SetBoolean.
+    pub fn set_boolean(&mut self, vrs: &[u32], v: &[i32], t: f64) -> Result<(), MasterError> {
+        let r = self.instance.set_boolean(vrs, v);
+        self.check("fmi2SetBoolean", Some(t), r)
+    }
+
+    /// fmi2DoStep from `t` over `h` (newStep = true).
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), MasterError> {
+        let r = self.instance.do_step(t, h, true);
+        self.check("fmi2DoStep", Some(t), r)
+    }
+
+    /// fmi2Terminate.
+    pub fn terminate(&mut self, t: f64) -> Result<(), MasterError> {
+        let r = self.instance.terminate();
+        self.check("fmi2Terminate", Some(t), r)
+    }
+}

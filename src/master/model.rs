@@ -1,0 +1,251 @@
+//! What the master needs from an FMU's `modelDescription.xml` (FMI 2.0):
+//! identity, the Co-Simulation interface, the default experiment, the
+//! scalar variables and the output dependencies of `<ModelStructure>`
+//! (direct feedthrough).
+
+use std::collections::HashMap;
+use std::fmt;
+
+/// FMI 2.0 base type of a scalar variable.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VarType {
+    /// `<Real>`: f64.
+    Real,
+    /// `<Integer>` (and `<Enumeration>`): i32.
+    Integer,
+    /// `<Boolean>`.
+    Boolean,
+    /// `<String>`.
+    String,
+}
+
+impl fmt::Display for VarType {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            VarType::Real => "Real",
+            VarType::Integer => "Integer",
+            VarType::Boolean => "Boolean",
+            VarType::String => "String",
+        })
+    }
+}
+
+/// FMI 2.0 causality (the attribute's value, e.g. `output`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    /// `parameter`.
+    Parameter,
+    /// `calculatedParameter`.
+    CalculatedParameter,
+    /// `input`.
+    Input,
+    /// `output`.
+    Output,
+    /// `local` (the default).
+    Local,
+    /// `independent` (time).
+    Independent,
+}
+
+/// One `<ScalarVariable>`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScalarVariable {
+    /// Structured name, e.g. `eta.x`.
+    pub name: String,
+    /// Value reference.
+    pub value_reference: u32,
+    /// Causality.
+    pub causality: Causality,
+    /// `variability` attribute as written (`continuous` when absent).
+    pub variability: String,
+    /// Base type.
+    pub var_type: VarType,
+    /// `unit` of a Real, if declared.
+    pub unit: Option<String>,
+    /// `start` attribute as written, if any.
+    pub start: Option<String>,
+}
+
+/// The parts of `modelDescription.xml` the master uses.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelDescription {
+    /// `fmiVersion` (the master accepts `2.0`).
+    pub fmi_version: String,
+    /// `modelName`.
+    pub model_name: String,
+    /// `guid`.
+    pub guid: String,
+    /// `CoSimulation/@modelIdentifier`; `None` if the FMU is Model Exchange only.
+    pub cs_model_identifier: Option<String>,
+    /// `CoSimulation/@canHandleVariableCommunicationStepSize`.
+    pub can_handle_variable_step: bool,
+    /// `DefaultExperiment/@stepSize`.
+    pub default_step: Option<f64>,
+    /// `DefaultExperiment/@startTime`.
+    pub default_start: Option<f64>,
+    /// `DefaultExperiment/@stopTime`.
+    pub default_stop: Option<f64>,
+    /// All scalar variables, in document order (index + 1 is the
+    /// ModelStructure index).
+    pub variables: Vec<ScalarVariable>,
+    /// For each output (by variable index): the variable indices it depends
+    /// on, from `<ModelStructure><Outputs>`. `None`: dependencies not
+    /// declared, which FMI 2.0 reads as "depends on all inputs".
+    pub output_dependencies: HashMap<usize, Option<Vec<usize>>>,
+}
+
+/// A modelDescription.xml the master cannot use.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelDescriptionError(pub String);
+
+impl fmt::Display for ModelDescriptionError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "modelDescription.xml: {}", self.0)
+    }
+}
+
+impl std::error::Error for ModelDescriptionError {}
+
+fn err(msg: impl Into<String>) -> ModelDescriptionError {
+    ModelDescriptionError(msg.into())
+}
+
+fn parse_f64(
+    node: roxmltree::Node<'_, '_>,
+    attr: &str,
+) -> Result<Option<f64>, ModelDescriptionError> {
+    node.attribute(attr)
+        .map(|s| {
+            s.trim()
+                .parse::<f64>()
+                .map_err(|_| err(format!("{attr}=\"{s}\" is not a number")))
+        })
+        .transpose()
+}
+
+impl ModelDescription {
+    /// Parses an FMI 2.0 `modelDescription.xml`.
+    pub fn parse(xml: &str) -> Result<Self, ModelDescriptionError> {
+        let doc = roxmltree::Document::parse(xml).map_err(|e| err(e.to_string()))?;
+        let root = doc.root_element();
+        if root.tag_name().name() != "fmiModelDescription" {
+            return Err(err("root element is not <fmiModelDescription>"));
+        }
+        let attr = |name: &str| root.attribute(name).unwrap_or_default().to_string();
+        let child = |name: &str| root.children().find(|n| n.has_tag_name(name));
+
+        let cs = child("CoSimulation");
+        let de = child("DefaultExperiment");
+        let mut md = ModelDescription {
+            fmi_version: attr("fmiVersion"),
+            model_name: attr("modelName"),
+            guid: attr("guid"),
+            cs_model_identifier: cs.and_then(|c| c.attribute("modelIdentifier").map(String::from)),
+            can_handle_variable_step: cs
+                .and_then(|c| c.attribute("canHandleVariableCommunicationStepSize"))
+                .is_some_and(|v| v == "true" || v == "1"),
+            default_step: de.map(|d| parse_f64(d, "stepSize")).transpose()?.flatten(),
+            default_start: de.map(|d| parse_f64(d, "startTime")).transpose()?.flatten(),
+            default_stop: de.map(|d| parse_f64(d, "stopTime")).transpose()?.flatten(),
+            variables: Vec::new(),
+            output_dependencies: HashMap::new(),
+        };
+
+        let vars = child("ModelVariables").ok_or_else(|| err("no <ModelVariables>"))?;
+        for sv in vars.children().filter(|n| n.has_tag_name("ScalarVariable")) {
+            let name = sv
+                .attribute("name")
+                .ok_or_else(|| err("a ScalarVariable has no name"))?;
+            let vr = sv
+                .attribute("valueReference")
+                .and_then(|s| s.trim().parse::<u32>().ok())
+                .ok_or_else(|| err(format!("{name}: missing or bad valueReference")))?;
+            let causality = match sv.attribute("causality").unwrap_or("local") {
+                "parameter" => Causality::Parameter,
+                "calculatedParameter" => Causality::CalculatedParameter,
+                "input" => Causality::Input,
+                "output" => Causality::Output,
+                "local" => Causality::Local,
+                "independent" => Causality::Independent,
+                other => return Err(err(format!("{name}: unknown causality \"{other}\""))),
+            };
+            let ty = sv
+                .children()
+                .find(|n| n.is_element())
+                .ok_or_else(|| err(format!("{name}: no type element")))?;
+            let var_type = match ty.tag_name().name() {
+                "Real" => VarType::Real,
+                "Integer" | "Enumeration" => VarType::Integer,
+                "Boolean" => VarType::Boolean,
+                "String" => VarType::String,
+                other => return Err(err(format!("{name}: unknown type <{other}>"))),
+            };
+            md.variables.push(ScalarVariable {
+                name: name.to_string(),
+                value_reference: vr,
+                causality,
+                variability: sv.attribute("variability").unwrap_or("continuous").into(),
+                var_type,
+                unit: ty.attribute("unit").map(String::from),
+                start: ty.attribute("start").map(String::from),
+            });
+        }
+
+        let n = md.variables.len();
+        if let Some(outputs) =
+            child("ModelStructure").and_then(|ms| ms.children().find(|c| c.has_tag_name("Outputs")))
+        {
+            for u in outputs.children().filter(|c| c.has_tag_name("Unknown")) {
+                let index = u
+                    .attribute("index")
+                    .and_then(|s| s.trim().parse::<usize>().ok())
+                    .filter(|&i| (1..=n).contains(&i))
+                    .ok_or_else(|| err("ModelStructure/Outputs: bad Unknown index"))?;
+                let deps = u
+                    .attribute("dependencies")
+                    .map(|d| {
+                        d.split_whitespace()
+                            .map(|s| {
+                                s.parse::<usize>()
+                                    .ok()
+                                    .filter(|&i| (1..=n).contains(&i))
+                                    .map(|i| i - 1)
+                                    .ok_or_else(|| err(format!("bad dependency index \"{s}\"")))
+                            })
+                            .collect::<Result<Vec<_>, _>>()
+                    })
+                    .transpose()?;
+                md.output_dependencies.insert(index - 1, deps);
+            }
+        }
+        Ok(md)
+    }
+
+    /// The variable called `name`, with its index.
+    pub fn variable(&self, name: &str) -> Option<(usize, &ScalarVariable)> {
+        self.variables
+            .iter()
+            .enumerate()
+            .find(|(_, v)| v.name == name)
+    }
+
+    /// Indices of the outputs, in document order.
+    pub fn outputs(&self) -> impl Iterator<Item = usize> + '_ {
+        self.variables
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| v.causality == Causality::Output)
+            .map(|(i, _)| i)
+    }
+
+    /// Indices of the inputs that output `index` depends on algebraically
+    /// (direct feedthrough). Undeclared dependencies mean all inputs (FMI
+    /// 2.0 section 2.2.8); only inputs are returned.
+    pub fn feedthrough_inputs(&self, index: usize) -> Vec<usize> {
+        let is_input = |i: &usize| self.variables[*i].causality == Causality::Input;
+        match self.output_dependencies.get(&index) {
+            Some(Some(deps)) => deps.iter().copied().filter(is_input).collect(),
+            _ => (0..self.variables.len()).filter(is_input).collect(),
+        }
+    }
+}

@@ -1,0 +1,507 @@
+//! The communication loop.
+//!
+//! Time grid: t_k = start + k·h for k < N and t_N = stop, where N is the
+//! number of steps (h divides the interval up to 1e-9 relative, else the
+//! last step is shortened); time is never accumulated.
+//!
+//! At each communication point t_k the master exchanges values, records a
+//! row, and (for k < N) steps every component from t_k to t_{k+1}:
+//! - Gauss–Seidel: the connections run in the order of the feedthrough
+//!   graph ([`graph::gauss_seidel_order`]): each reads its source output
+//!   after that output's own inputs were set at t_k, so a component with
+//!   direct feedthrough answers for the current inputs (no delay). Then all
+//!   outputs are read for the row.
+//! - Jacobi: all outputs are read first (that is the row), then every input
+//!   is set from them; a feedthrough output is therefore the one computed
+//!   with the inputs of t_{k−1}: a one-step delay through it.
+//!
+//! Initialization: for each component fmi2SetupExperiment(start, stop),
+//! the start values (parameter bindings of the SSP, then `--set`), then
+//! fmi2EnterInitializationMode and fmi2ExitInitializationMode. Inputs keep
+//! their start values until the first exchange at t_0, which happens
+//! before the first fmi2DoStep.
+
+use std::collections::HashMap;
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use super::fmu::{install_log_capture, Slave};
+use super::graph::{self, Link, Port};
+use super::model::{Causality, VarType};
+use super::ssp::Ssp;
+use super::MasterError;
+
+/// Coupling scheme.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scheme {
+    /// Sequential: inputs set in feedthrough order, current outputs.
+    GaussSeidel,
+    /// Parallel: all outputs sampled first, then all inputs set.
+    Jacobi,
+}
+
+impl Scheme {
+    /// The CLI spelling: `gauss-seidel` or `jacobi`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Scheme::GaussSeidel => "gauss-seidel",
+            Scheme::Jacobi => "jacobi",
+        }
+    }
+}
+
+/// A start value for `component.variable`, as text (parsed by the
+/// variable's type: Real, Integer, Boolean `true`/`false`/`1`/`0`, String).
+#[derive(Debug, Clone, PartialEq)]
+pub struct StartValue {
+    /// Component name.
+    pub component: String,
+    /// Variable name (may contain dots, e.g. `vehicle.mass`).
+    pub variable: String,
+    /// The value.
+    pub value: String,
+}
+
+impl std::str::FromStr for StartValue {
+    type Err = String;
+
+    /// Parses `COMPONENT.VARIABLE=VALUE`: the component is the part before
+    /// the first dot.
+    fn from_str(s: &str) -> Result<Self, String> {
+        let (lhs, value) = s
+            .split_once('=')
+            .ok_or_else(|| format!("\"{s}\" is not COMPONENT.VARIABLE=VALUE"))?;
+        let (component, variable) = lhs
+            .trim()
+            .split_once('.')
+            .ok_or_else(|| format!("\"{lhs}\" is not COMPONENT.VARIABLE"))?;
+        if component.is_empty() || variable.is_empty() {
+            return Err(format!("\"{lhs}\" is not COMPONENT.VARIABLE"));
+        }
+        Ok(Self {
+            component: component.into(),
+            variable: variable.into(),
+            value: value.trim().into(),
+        })
+    }
+}
+
+/// What to run.
+#[derive(Debug, Clone)]
+pub struct RunConfig {
+    /// The SSP package.
+    pub ssp: PathBuf,
+    /// Start time; default: the SSP's DefaultExperiment, else 0.
+    pub start: Option<f64>,
+    /// Stop time; default: the SSP's DefaultExperiment, else the smallest
+    /// stop time of the FMUs' DefaultExperiments.
+    pub stop: Option<f64>,
+    /// Communication step; default: the SSP's step annotation, else the
+    /// smallest step size of the FMUs' DefaultExperiments.
+    pub step: Option<f64>,
+    /// Coupling scheme.
+    pub scheme: Scheme,
+    /// Start values applied before initialization (after the SSP's).
+    pub set: Vec<StartValue>,
+    /// Draw a progress bar on stderr (only if stderr is a terminal).
+    pub progress: bool,
+}
+
+impl RunConfig {
+    /// A Gauss–Seidel run of `ssp` with the package's defaults.
+    pub fn new(ssp: impl Into<PathBuf>) -> Self {
+        Self {
+            ssp: ssp.into(),
+            start: None,
+            stop: None,
+            step: None,
+            scheme: Scheme::GaussSeidel,
+            set: Vec::new(),
+            progress: false,
+        }
+    }
+}
+
+/// A component of a finished run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ComponentInfo {
+    /// Component name.
+    pub name: String,
+    /// Its source inside the package.
+    pub source: String,
+    /// The FMU's modelName.
+    pub model_name: String,
+    /// The FMU's guid.
+    pub guid: String,
+}
+
+/// The results of a run, in memory.
+#[derive(Debug, Clone)]
+pub struct RunResult {
+    /// Column names: `time`, then `component.variable` for every Real,
+    /// Integer and Boolean output of every component (SSP order, then
+    /// modelDescription order).
+    pub columns: Vec<String>,
+    /// Row-major values, `columns.len()` per communication point
+    /// (Integer and Boolean as numbers, true = 1).
+    pub data: Vec<f64>,
+    /// Scheme used.
+    pub scheme: Scheme,
+    /// Start time (s).
+    pub start: f64,
+    /// Stop time (s).
+    pub stop: f64,
+    /// Nominal communication step (s).
+    pub step: f64,
+    /// Number of steps (rows − 1).
+    pub steps: usize,
+    /// The components.
+    pub components: Vec<ComponentInfo>,
+    /// The connections in execution order (for Jacobi: SSD order).
+    pub connection_order: Vec<String>,
+    /// Non-fatal remarks (e.g. a shortened last step for an FMU without
+    /// variable step size).
+    pub warnings: Vec<String>,
+    /// Wall-clock time of the run from loading to termination (s).
+    pub wall_time_s: f64,
+}
+
+impl RunResult {
+    /// Number of rows (communication points).
+    pub fn rows(&self) -> usize {
+        self.data.len() / self.columns.len().max(1)
+    }
+
+    /// Index of column `name`.
+    pub fn column_index(&self, name: &str) -> Option<usize> {
+        self.columns.iter().position(|c| c == name)
+    }
+
+    /// The values of column `name`, one per row.
+    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
+        let j = self.column_index(name)?;
+        let n = self.columns.len();
+        Some(self.data.iter().skip(j).step_by(n).copied().collect())
+    }
+
+    /// Row `k`.
+    pub fn row(&self, k: usize) -> &[f64] {
+        let n = self.columns.len();
+        &self.data[k * n..(k + 1) * n]
+    }
+}
+
+/// Number of steps N of the grid start + k·h up to stop.
+pub fn step_count(start: f64, stop: f64, h: f64) -> Result<usize, MasterError> {
+    if !(start.is_finite() && stop.is_finite() && h.is_finite()) || h <= 0.0 || stop <= start {
+        return Err(MasterError::Setup(format!(
+            "bad time grid: start {start}, stop {stop}, step {h} (need finite values, step > 0, stop > start)"
+        )));
+    }
+    let r = (stop - start) / h;
+    let nr = r.round();
+    let n = if (r - nr).abs() <= 1e-9 * nr.max(1.0) {
+        nr
+    } else {
+        r.ceil()
+    };
+    if n > 1e9 {
+        return Err(MasterError::Setup(format!("{n} steps is too many")));
+    }
+    Ok(n.max(1.0) as usize)
+}
+
+/// Communication point k of the grid with n steps.
+fn time_at(start: f64, stop: f64, h: f64, n: usize, k: usize) -> f64 {
+    if k >= n {
+        stop
+    } else {
+        start + k as f64 * h
+    }
+}
+
+/// The outputs of one component that go into the table, by type.
+struct Recorded {
+    real_vrs: Vec<u32>,
+    real_cols: Vec<usize>,
+    int_vrs: Vec<u32>,
+    int_cols: Vec<usize>,
+    bool_vrs: Vec<u32>,
+    bool_cols: Vec<usize>,
+    real_buf: Vec<f64>,
+    int_buf: Vec<i32>,
+}
+
+impl Recorded {
+    fn read(&mut self, s: &mut Slave, t: f64, row: &mut [f64]) -> Result<(), MasterError> {
+        if !self.real_vrs.is_empty() {
+            self.real_buf.resize(self.real_vrs.len(), 0.0);
+            s.get_real(&self.real_vrs, &mut self.real_buf, t)?;
+            for (&c, &v) in self.real_cols.iter().zip(&self.real_buf) {
+                row[c] = v;
+            }
+        }
+        if !self.int_vrs.is_empty() {
+            self.int_buf.resize(self.int_vrs.len(), 0);
+            s.get_integer(&self.int_vrs, &mut self.int_buf, t)?;
+            for (&c, &v) in self.int_cols.iter().zip(&self.int_buf) {
+                row[c] = f64::from(v);
+            }
+        }
+        if !self.bool_vrs.is_empty() {
+            self.int_buf.resize(self.bool_vrs.len(), 0);
+            s.get_boolean(&self.bool_vrs, &mut self.int_buf, t)?;
+            for (&c, &v) in self.bool_cols.iter().zip(&self.int_buf) {
+                row[c] = f64::from(i32::from(v != 0));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Reads the value at `link.from` (as f64; Integer and Boolean exact).
+fn read_link(slaves: &mut [Slave], link: &Link, t: f64) -> Result<f64, MasterError> {
+    let s = &mut slaves[link.from.component];
+    let vr = [link.from_vr];
+    Ok(match link.var_type {
+        VarType::Real => {
+            let mut v = [0.0];
+            s.get_real(&vr, &mut v, t)?;
+            v[0]
+        }
+        VarType::Integer => {
+            let mut v = [0];
+            s.get_integer(&vr, &mut v, t)?;
+            f64::from(v[0])
+        }
+        VarType::Boolean => {
+            let mut v = [0];
+            s.get_boolean(&vr, &mut v, t)?;
+            f64::from(i32::from(v[0] != 0))
+        }
+        VarType::String => unreachable!("String links are refused by graph::resolve"),
+    })
+}
+
+/// Sets `value` at `link.to`.
+fn write_link(slaves: &mut [Slave], link: &Link, value: f64, t: f64) -> Result<(), MasterError> {
+    let s = &mut slaves[link.to.component];
+    let vr = [link.to_vr];
+    match link.var_type {
+        VarType::Real => s.set_real(&vr, &[value], t),
+        VarType::Integer => s.set_integer(&vr, &[value as i32], t),
+        VarType::Boolean => s.set_boolean(&vr, &[i32::from(value != 0.0)], t),
+        VarType::String => unreachable!("String links are refused by graph::resolve"),
+    }
+}
+
+/// Runs the system of `config.ssp`: loads every FMU the SSP names, wires
+/// them by its connections, and simulates from start to stop with the
+/// chosen scheme. Returns the table of all outputs at every communication
+/// point. Every FMI status is checked; the first failure ends the run
+/// with a [`MasterError::Fmi`] naming the component, function and time.
+pub fn run(config: &RunConfig) -> Result<RunResult, MasterError> {
+    let wall = Instant::now();
+    install_log_capture();
+    let ssp = Ssp::read(&config.ssp)?;
+    let structure = &ssp.structure;
+    if structure.components.is_empty() {
+        return Err(MasterError::Setup("the SSP has no components".into()));
+    }
+
+    let mut slaves = Vec::with_capacity(structure.components.len());
+    for c in &structure.components {
+        slaves.push(Slave::load(&c.name, &c.source, &ssp.files[&c.source])?);
+    }
+    let names: Vec<String> = slaves.iter().map(|s| s.name.clone()).collect();
+    let mds: Vec<_> = slaves.iter().map(|s| s.md.clone()).collect();
+    let md_refs: Vec<_> = mds.iter().collect();
+    let links = graph::resolve(&names, &md_refs, &structure.connections)?;
+    let order: Vec<usize> = match config.scheme {
+        Scheme::GaussSeidel => graph::gauss_seidel_order(&links, &md_refs)?,
+        Scheme::Jacobi => (0..links.len()).collect(),
+    };
+
+    // Experiment.
+    let e = &structure.experiment;
+    let min_of = |f: fn(&super::model::ModelDescription) -> Option<f64>| {
+        mds.iter().filter_map(f).reduce(f64::min)
+    };
+    let start = config.start.or(e.start_time).unwrap_or(0.0);
+    let stop = config
+        .stop
+        .or(e.stop_time)
+        .or_else(|| min_of(|m| m.default_stop))
+        .ok_or_else(|| MasterError::Setup("no stop time: give --stop".into()))?;
+    let h = config
+        .step
+        .or(e.step_size)
+        .or_else(|| min_of(|m| m.default_step))
+        .ok_or_else(|| MasterError::Setup("no step size: give --step".into()))?;
+    let n = step_count(start, stop, h)?;
+    let mut warnings = Vec::new();
+    let last = stop - time_at(start, stop, h, n, n - 1);
+    if (last - h).abs() > 1e-9 * h {
+        for s in slaves.iter().filter(|s| !s.md.can_handle_variable_step) {
+            warnings.push(format!(
+                "{}: last step shortened to {last} s although the FMU does not declare \
+                 canHandleVariableCommunicationStepSize",
+                s.name
+            ));
+        }
+    }
+
+    // Start values: the SSP's bindings, then --set.
+    let mut starts: Vec<(String, String, String)> = structure
+        .parameter_values
+        .iter()
+        .map(|p| (p.component.clone(), p.variable.clone(), p.value.clone()))
+        .collect();
+    starts.extend(
+        config
+            .set
+            .iter()
+            .map(|s| (s.component.clone(), s.variable.clone(), s.value.clone())),
+    );
+    for (c, _, _) in &starts {
+        if !names.contains(c) {
+            return Err(MasterError::Setup(format!(
+                "start value for {c}: no such component (components: {})",
+                names.join(", ")
+            )));
+        }
+    }
+    for s in slaves.iter_mut() {
+        s.setup_experiment(start, stop)?;
+        for (c, var, value) in &starts {
+            if *c == s.name {
+                s.set_start(var, value, start)?;
+            }
+        }
+        s.enter_initialization(start)?;
+        s.exit_initialization(start)?;
+    }
+
+    // The table.
+    let mut columns = vec!["time".to_string()];
+    let mut col_of: HashMap<Port, usize> = HashMap::new();
+    let mut recorded = Vec::with_capacity(slaves.len());
+    for (ci, s) in slaves.iter().enumerate() {
+        let mut r = Recorded {
+            real_vrs: Vec::new(),
+            real_cols: Vec::new(),
+            int_vrs: Vec::new(),
+            int_cols: Vec::new(),
+            bool_vrs: Vec::new(),
+            bool_cols: Vec::new(),
+            real_buf: Vec::new(),
+            int_buf: Vec::new(),
+        };
+        for (vi, v) in s.md.variables.iter().enumerate() {
+            if v.causality != Causality::Output {
+                continue;
+            }
+            let (vrs, cols) = match v.var_type {
+                VarType::Real => (&mut r.real_vrs, &mut r.real_cols),
+                VarType::Integer => (&mut r.int_vrs, &mut r.int_cols),
+                VarType::Boolean => (&mut r.bool_vrs, &mut r.bool_cols),
+                VarType::String => continue,
+            };
+            vrs.push(v.value_reference);
+            cols.push(columns.len());
+            col_of.insert(
+                Port {
+                    component: ci,
+                    variable: vi,
+                },
+                columns.len(),
+            );
+            columns.push(format!("{}.{}", s.name, v.name));
+        }
+        recorded.push(r);
+    }
+    let ncol = columns.len();
+    let mut data = Vec::with_capacity(ncol * (n + 1));
+    let mut row = vec![0.0; ncol];
+
+    let bar = (config.progress && std::io::stderr().is_terminal()).then(|| {
+        let pb = indicatif::ProgressBar::new(n as u64);
+        pb.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{spinner} [{elapsed_precise}] {bar:40} {pos}/{len} steps  t = {msg}",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        pb
+    });
+
+    for k in 0..=n {
+        let t = time_at(start, stop, h, n, k);
+        row[0] = t;
+        match config.scheme {
+            Scheme::GaussSeidel => {
+                for &j in &order {
+                    let v = read_link(&mut slaves, &links[j], t)?;
+                    write_link(&mut slaves, &links[j], v, t)?;
+                }
+                for (s, r) in slaves.iter_mut().zip(recorded.iter_mut()) {
+                    r.read(s, t, &mut row)?;
+                }
+            }
+            Scheme::Jacobi => {
+                for (s, r) in slaves.iter_mut().zip(recorded.iter_mut()) {
+                    r.read(s, t, &mut row)?;
+                }
+                for l in &links {
+                    write_link(&mut slaves, l, row[col_of[&l.from]], t)?;
+                }
+            }
+        }
+        data.extend_from_slice(&row);
+        if k < n {
+            let dt = time_at(start, stop, h, n, k + 1) - t;
+            for s in slaves.iter_mut() {
+                s.do_step(t, dt)?;
+            }
+            if let Some(pb) = &bar {
+                pb.inc(1);
+                if k % 64 == 0 {
+                    pb.set_message(format!("{t:.4} s"));
+                }
+            }
+        }
+    }
+    if let Some(pb) = bar {
+        pb.finish_and_clear();
+    }
+    for s in slaves.iter_mut() {
+        s.terminate(stop)?;
+    }
+
+    let components = structure
+        .components
+        .iter()
+        .zip(&slaves)
+        .map(|(c, s)| ComponentInfo {
+            name: c.name.clone(),
+            source: c.source.clone(),
+            model_name: s.md.model_name.clone(),
+            guid: s.md.guid.clone(),
+        })
+        .collect();
+    drop(slaves);
+    Ok(RunResult {
+        columns,
+        data,
+        scheme: config.scheme,
+        start,
+        stop,
+        step: h,
+        steps: n,
+        components,
+        connection_order: order.iter().map(|&j| links[j].label.clone()).collect(),
+        warnings,
+        wall_time_s: wall.elapsed().as_secs_f64(),
+    })
+}
