@@ -137,6 +137,11 @@ pub struct ObserverState {
     /// Order 2: the instant the state refers to (the last mid-step); order 1:
     /// the last sample.
     pub t_meas: f64,
+    /// Number of measurements folded in so far (saturates at 2): the warm
+    /// start of [`ObserverParams::update`] uses the first one (order 1) or
+    /// the first two (order 2) to initialise the state.
+    #[serde(default)]
+    pub measurements: u8,
 }
 
 impl ObserverState {
@@ -146,6 +151,7 @@ impl ObserverState {
             d: Vector4::zeros(),
             d_rate: Vector4::zeros(),
             t_meas: t0,
+            measurements: 0,
         }
     }
 }
@@ -177,14 +183,26 @@ impl ObserverParams {
         h: f64,
         d_meas: &Vector4<f64>,
     ) -> ObserverState {
+        let warm = std::env::var("UAAV_WARM").unwrap_or_default();
+        let n = s.measurements;
+        let next = n.saturating_add(1).min(2);
         match self.order {
             ObserverOrder::Off => ObserverState::zero(t_k),
             ObserverOrder::First => {
+                if n == 0 && warm != "cold" {
+                    return ObserverState {
+                        d: *d_meas,
+                        d_rate: Vector4::zeros(),
+                        t_meas: t_k,
+                        measurements: next,
+                    };
+                }
                 let g = -(-self.c * h).exp_m1();
                 ObserverState {
                     d: s.d + (d_meas - s.d) * g,
                     d_rate: Vector4::zeros(),
                     t_meas: t_k,
+                    measurements: next,
                 }
             }
             ObserverOrder::Second => {
@@ -192,6 +210,22 @@ impl ObserverParams {
                 let dt = t_mid - s.t_meas;
                 if dt <= 0.0 {
                     return *s;
+                }
+                if n == 0 && warm != "cold" {
+                    return ObserverState {
+                        d: *d_meas,
+                        d_rate: Vector4::zeros(),
+                        t_meas: t_mid,
+                        measurements: next,
+                    };
+                }
+                if n == 1 && warm == "two" {
+                    return ObserverState {
+                        d: *d_meas,
+                        d_rate: (d_meas - s.d) / dt,
+                        t_meas: t_mid,
+                        measurements: next,
+                    };
                 }
                 let rho = (-self.c * dt).exp();
                 let alpha = 1.0 - rho * rho;
@@ -202,6 +236,7 @@ impl ObserverParams {
                     d: d_pred + innov * alpha,
                     d_rate: s.d_rate + innov * (beta / dt),
                     t_meas: t_mid,
+                    measurements: next,
                 }
             }
         }

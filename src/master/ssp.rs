@@ -250,7 +250,7 @@ impl Ssp {
             if f.is_dir() {
                 continue;
             }
-            let name = f.name().to_string();
+            let name = f.name().map_err(archive_err)?.to_string();
             let mut data = Vec::new();
             f.read_to_end(&mut data).map_err(archive_err)?;
             if name == SSD_FILE {

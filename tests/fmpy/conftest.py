@@ -29,3 +29,8 @@ def fmu_path(identifier: str) -> pathlib.Path:
 @pytest.fixture(scope="session")
 def plant_fmu() -> pathlib.Path:
     return fmu_path("UaavPlant")
+
+
+@pytest.fixture(scope="session")
+def controller_fmu() -> pathlib.Path:
+    return fmu_path("UaavController")

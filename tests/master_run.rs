@@ -1,0 +1,297 @@
+//! `uaav run` on a system that is not the UAAV: the fixture FMUs of
+//! tests/fixtures (a sine source and first-order lags with direct
+//! feedthrough), checked against their closed-form and exact discrete
+//! solutions for both coupling schemes, plus `--set`, failures, an
+//! algebraic loop and the output files.
+
+mod master_common;
+
+use std::f64::consts::PI;
+use std::time::Instant;
+
+use master_common::{chain_package, package, scratch, uaav_run, write_file, Kind, Table};
+use uaav::master::ssp::{Connection, Experiment};
+use uaav::master::{RunConfig, Scheme};
+
+const H: f64 = 1e-3;
+const N: usize = 1000;
+const OMEGA: f64 = 2.0 * PI;
+
+/// t_k exactly as the master computes it.
+fn t(k: usize) -> f64 {
+    if k >= N {
+        1.0
+    } else {
+        k as f64 * H
+    }
+}
+
+/// Exact discrete solution of the chain src -> lag1 -> lag2 (time
+/// constants t1, t2, feedthrough d = 1) with inputs held over each step:
+/// rows of (src.y, lag1.x, lag1.y, lag2.x, lag2.y). With `jacobi`, every
+/// input is set from outputs read before the inputs of t_k were set.
+fn expected(t1: f64, t2: f64, jacobi: bool) -> Vec<[f64; 5]> {
+    let (mut x1, mut x2) = (0.0_f64, 0.0_f64);
+    let (mut u1, mut u2) = (0.0_f64, 0.0_f64); // inputs (start values 0)
+    let mut rows = Vec::new();
+    for k in 0..=N {
+        let u = (OMEGA * t(k)).sin();
+        let row = if jacobi {
+            let row = [u, x1, x1 + u1, x2, x2 + u2];
+            u1 = u;
+            u2 = row[2];
+            row
+        } else {
+            u1 = u;
+            u2 = x1 + u1;
+            [u, x1, u2, x2, x2 + u2]
+        };
+        rows.push(row);
+        if k < N {
+            let dt = t(k + 1) - t(k);
+            x1 = u1 + (x1 - u1) * (-dt / t1).exp();
+            x2 = u2 + (x2 - u2) * (-dt / t2).exp();
+        }
+    }
+    rows
+}
+
+/// The continuous response of T x' = sin(wt) - x, x(0) = 0.
+fn lag_of_sine(tt: f64, tc: f64) -> f64 {
+    let wt = OMEGA * tc;
+    ((OMEGA * tt).sin() - wt * (OMEGA * tt).cos() + wt * (-tt / tc).exp()) / (1.0 + wt * wt)
+}
+
+const COLS: [&str; 5] = ["src.y", "lag1.x", "lag1.y", "lag2.x", "lag2.y"];
+
+fn assert_matches(table: &Table, want: &[[f64; 5]], what: &str) {
+    assert_eq!(table.rows.len(), N + 1, "{what}: rows");
+    for (j, name) in COLS.iter().enumerate() {
+        let got = table.col(name);
+        for (k, (g, w)) in got.iter().zip(want).enumerate() {
+            assert!(
+                (g - w[j]).abs() <= 1e-12,
+                "{what}: {name} at row {k}: {g} != {}",
+                w[j]
+            );
+        }
+    }
+}
+
+#[test]
+fn gauss_seidel_matches_the_exact_and_the_analytic_solution() {
+    let dir = scratch("gs");
+    let ssp = write_file(&dir, "chain.ssp", &chain_package());
+    let started = Instant::now();
+    let out = uaav_run(&ssp, &dir.join("out"), &[]);
+    let wall = started.elapsed();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    eprintln!("uaav run (3 FMUs, 1000 steps, Gauss-Seidel): {:.3} s wall", wall.as_secs_f64());
+    let table = Table::read(&dir.join("out"));
+    assert_eq!(table.col("time")[N], 1.0);
+    assert_eq!(table.col("time")[500], 500.0 * H);
+    // Exact discrete solution: the feedthrough output lag1.y is current
+    // (x1 + u at the same t_k), whatever the SSD order.
+    assert_matches(&table, &expected(0.2, 0.2, false), "gauss-seidel");
+    // Continuous solution of lag1: the held input is off by at most
+    // A*omega*h, and the lag does not amplify it.
+    let tol = OMEGA * H;
+    let worst = table
+        .col("lag1.x")
+        .iter()
+        .enumerate()
+        .map(|(k, x)| (x - lag_of_sine(t(k), 0.2)).abs())
+        .fold(0.0, f64::max);
+    eprintln!("max |lag1.x - analytic| = {worst:.3e} (tolerance A*omega*h = {tol:.3e})");
+    assert!(worst <= tol, "{worst}");
+    assert!(worst > 0.0);
+}
+
+#[test]
+fn jacobi_delays_feedthrough_by_one_step() {
+    let dir = scratch("jacobi");
+    let ssp = write_file(&dir, "chain.ssp", &chain_package());
+    let out = uaav_run(&ssp, &dir.join("out"), &["--scheme", "jacobi"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let table = Table::read(&dir.join("out"));
+    assert_matches(&table, &expected(0.2, 0.2, true), "jacobi");
+    // lag1.y - lag1.x is the input lag1 holds: the source one step ago.
+    let (x, y, u) = (table.col("lag1.x"), table.col("lag1.y"), table.col("src.y"));
+    for k in 1..=N {
+        assert!((y[k] - x[k] - u[k - 1]).abs() < 1e-12, "row {k}");
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("out/summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(summary["scheme"], "jacobi");
+}
+
+#[test]
+fn set_changes_a_parameter() {
+    let dir = scratch("set");
+    let ssp = write_file(&dir, "chain.ssp", &chain_package());
+    let out = uaav_run(
+        &ssp,
+        &dir.join("out"),
+        &["--set", "lag1.T=0.05", "--set", "lag2.T=0.5"],
+    );
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_matches(&Table::read(&dir.join("out")), &expected(0.05, 0.5, false), "--set");
+}
+
+#[test]
+fn stop_and_step_override_the_package_and_the_last_step_is_shortened() {
+    let dir = scratch("grid");
+    let ssp = write_file(&dir, "chain.ssp", &chain_package());
+    let out = uaav_run(&ssp, &dir.join("out"), &["--stop", "0.25", "--step", "0.1"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let time = Table::read(&dir.join("out")).col("time");
+    assert_eq!(time, [0.0, 0.1, 0.2, 0.25]);
+    // 0.1 is not a binary fraction: t_k = k*h, never accumulated.
+    let out = uaav_run(&ssp, &dir.join("out"), &["--stop", "0.7", "--step", "0.1"]);
+    assert!(out.status.success());
+    let time = Table::read(&dir.join("out")).col("time");
+    assert_eq!(time.len(), 8);
+    assert_eq!(time[3], 3.0 * 0.1);
+    assert_eq!(time[7], 0.7);
+}
+
+#[test]
+fn a_failing_step_names_component_function_and_time() {
+    let dir = scratch("fail-step");
+    let ssp = write_file(&dir, "chain.ssp", &chain_package());
+    let out = uaav_run(&ssp, &dir.join("out"), &["--set", "lag2.faultTime=0.5"]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("component lag2: fmi2DoStep at t = 0.5 s returned fmi2Error"),
+        "{err}"
+    );
+    assert!(err.contains("injected step failure"), "FMU log attached: {err}");
+}
+
+#[test]
+fn a_refused_parameter_is_reported_at_initialization() {
+    let dir = scratch("fail-param");
+    let ssp = write_file(&dir, "chain.ssp", &chain_package());
+    let out = uaav_run(&ssp, &dir.join("out"), &["--set", "lag1.T=-1"]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("component lag1: fmi2ExitInitializationMode at t = 0 s returned fmi2Error"),
+        "{err}"
+    );
+    assert!(err.contains("T: time constant -1 is not positive"), "{err}");
+    // Unknown names are configuration errors, before anything runs.
+    let out = uaav_run(&ssp, &dir.join("out"), &["--set", "lag9.T=1"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("lag9: no such component"));
+    let out = uaav_run(&ssp, &dir.join("out"), &["--set", "lag1.nope=1"]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("lag1 has no variable nope"));
+}
+
+#[test]
+fn an_algebraic_loop_is_refused_by_gauss_seidel() {
+    let dir = scratch("loop");
+    let (_, bytes) = package(
+        "Loop",
+        &[("a", Kind::Lag), ("b", Kind::Lag)],
+        &[
+            Connection::new("a", "y", "b", "u"),
+            Connection::new("b", "y", "a", "u"),
+        ],
+        Experiment {
+            start_time: Some(0.0),
+            stop_time: Some(0.1),
+            step_size: Some(0.01),
+        },
+    );
+    let ssp = write_file(&dir, "loop.ssp", &bytes);
+    let out = uaav_run(&ssp, &dir.join("out"), &[]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("algebraic loop"), "{err}");
+    assert!(err.contains("a.y -> b.u") && err.contains("b.y -> a.u"), "{err}");
+    // Jacobi breaks the loop with its delay.
+    let out = uaav_run(&ssp, &dir.join("out"), &["--scheme", "jacobi"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    // A loop through a state (no feedthrough) is fine for Gauss-Seidel.
+    let (_, bytes) = package(
+        "StateLoop",
+        &[("a", Kind::Lag), ("b", Kind::Lag)],
+        &[
+            Connection::new("a", "y", "b", "u"),
+            Connection::new("b", "x", "a", "u"),
+        ],
+        Experiment {
+            start_time: Some(0.0),
+            stop_time: Some(0.1),
+            step_size: Some(0.01),
+        },
+    );
+    let ssp = write_file(&dir, "state-loop.ssp", &bytes);
+    let out = uaav_run(&ssp, &dir.join("out"), &[]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
+#[test]
+fn results_have_every_output_and_summary_is_valid_json() {
+    let dir = scratch("files");
+    let ssp = write_file(&dir, "chain.ssp", &chain_package());
+    let out = uaav_run(&ssp, &dir.join("out"), &["--stop", "0.1"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let table = Table::read(&dir.join("out"));
+    assert_eq!(
+        table.columns,
+        [
+            "time",
+            "lag2.x",
+            "lag2.y",
+            "lag2.steps",
+            "lag1.x",
+            "lag1.y",
+            "lag1.steps",
+            "src.y",
+            "src.steps",
+            "src.positive",
+        ]
+    );
+    assert_eq!(table.col("src.steps")[100], 100.0);
+    assert_eq!(table.col("src.positive")[1], 1.0);
+    let text = std::fs::read_to_string(dir.join("out/summary.json")).unwrap();
+    let s: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(s["scheme"], "gauss-seidel");
+    assert_eq!(s["steps"], 100);
+    assert_eq!(s["rows"], 101);
+    assert_eq!(s["columns"], 10);
+    assert_eq!(s["components"][2]["name"], "src");
+    assert_eq!(s["components"][2]["source"], "resources/Sine.fmu");
+    assert_eq!(
+        s["connection_order"],
+        serde_json::json!(["src.y -> lag1.u", "lag1.y -> lag2.u"])
+    );
+    assert!(s["wall_time_s"].as_f64().unwrap() > 0.0);
+    assert_eq!(s["final"]["src.steps"], 100.0);
+}
+
+#[test]
+fn library_api_returns_the_table_in_memory() {
+    let dir = scratch("api");
+    let ssp = write_file(&dir, "chain.ssp", &chain_package());
+    let mut config = RunConfig::new(&ssp);
+    config.scheme = Scheme::GaussSeidel;
+    config.set = vec!["lag1.T=0.05".parse().unwrap(), "lag2.T=0.5".parse().unwrap()];
+    let r = uaav::master::run(&config).expect("run");
+    assert_eq!(r.rows(), N + 1);
+    assert_eq!(r.steps, N);
+    let want = expected(0.05, 0.5, false);
+    for (j, name) in COLS.iter().enumerate() {
+        let col = r.column(name).unwrap();
+        assert!((col[N] - want[N][j]).abs() < 1e-12, "{name}");
+    }
+    // The same system twice in one process (instances are independent).
+    let again = uaav::master::run(&config).expect("run again");
+    assert_eq!(again.data, r.data);
+    let e = uaav::master::run(&RunConfig::new(dir.join("missing.ssp"))).unwrap_err();
+    assert!(e.to_string().contains("missing.ssp"), "{e}");
+}
