@@ -69,6 +69,7 @@ pub fn summary_json(r: &RunResult, ssp: &Path) -> serde_json::Value {
         "connection_order": r.connection_order,
         "warnings": r.warnings,
         "wall_time_s": r.wall_time_s,
+        "loop_time_s": r.loop_time_s,
         "final": final_values,
     })
 }

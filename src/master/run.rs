@@ -165,6 +165,8 @@ pub struct RunResult {
     pub warnings: Vec<String>,
     /// Wall-clock time of the run from loading to termination (s).
     pub wall_time_s: f64,
+    /// Wall-clock time of the communication loop alone (s).
+    pub loop_time_s: f64,
 }
 
 impl RunResult {
@@ -436,6 +438,7 @@ pub fn run(config: &RunConfig) -> Result<RunResult, MasterError> {
         pb
     });
 
+    let loop_started = Instant::now();
     for k in 0..=n {
         let t = time_at(start, stop, h, n, k);
         row[0] = t;
@@ -475,6 +478,7 @@ pub fn run(config: &RunConfig) -> Result<RunResult, MasterError> {
     if let Some(pb) = bar {
         pb.finish_and_clear();
     }
+    let loop_time_s = loop_started.elapsed().as_secs_f64();
     for s in slaves.iter_mut() {
         s.terminate(stop)?;
     }
@@ -503,5 +507,6 @@ pub fn run(config: &RunConfig) -> Result<RunResult, MasterError> {
         connection_order: order.iter().map(|&j| links[j].label.clone()).collect(),
         warnings,
         wall_time_s: wall.elapsed().as_secs_f64(),
+        loop_time_s,
     })
 }

@@ -24,3 +24,15 @@ def test_readme_lists_every_plant_parameter(plant_fmu):
     md = read_model_description(str(plant_fmu))
     missing = [v.name for v in md.modelVariables if v.causality == "parameter" and v.name not in documented]
     assert missing == []
+
+
+def test_readme_lists_every_controller_parameter(controller_fmu):
+    documented = documented_names((ROOT / "README.md").read_text())
+    md = read_model_description(str(controller_fmu))
+    missing = [v.name for v in md.modelVariables
+               if v.causality == "parameter" and not v.name.startswith("nominal.")
+               and v.name not in documented]
+    assert missing == []
+    # nominal.* mirrors the plant's parameters of the same names.
+    nominal = [v.name[len("nominal."):] for v in md.modelVariables if v.name.startswith("nominal.")]
+    assert nominal and all(n in documented for n in nominal)
