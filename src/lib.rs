@@ -7,3 +7,5 @@ pub mod control;
 #[cfg(feature = "cli")]
 pub mod master;
 pub mod physics;
+#[cfg(feature = "cli")]
+pub mod report;

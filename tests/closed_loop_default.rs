@@ -2,7 +2,9 @@
 //! directly, no FMI), in the default scenario of SPEC 6: t ∈ [0, 2.5] s,
 //! 1 ms communication steps, plant initial state from `PlantParams::default()`,
 //! the eq 30 loads on in the plant, the paper's controller (k₁ = k₂ = 10,
-//! c = 50) on a nominal model equal to the plant.
+//! c = 50) on a nominal model equal to the plant, with the library's default
+//! observer (`observer.level` = 1, force; warm-started from its first
+//! measurement) unless a test sets another level.
 //!
 //! The loop is the one an FMI Gauss–Seidel master runs: at t_k the controller
 //! commits the sample x(t_k) and returns τ_k, which the plant holds over
@@ -469,37 +471,39 @@ fn lyapunov_property_fails_with_flipped_coupling() {
 /// With d = 0 (synthetic load off) the estimate stays near zero through the
 /// whole exit, the air phase's large commanded accelerations included:
 /// |d̂_X|, |d̂_Y|, |d̂_Z| < 0.1 N and |d̂_M| < 0.05 N·m at every sample, both
-/// orders. (The naive "hold x₂, integrate χ" discretization leaves
-/// (c h/2)·M a ≈ tens of newtons here.)
+/// orders, at the default force level and at acceleration level. (The naive
+/// "hold x₂, integrate χ" discretization leaves (c h/2)·M a ≈ tens of
+/// newtons here.)
 #[test]
 fn observer_estimate_stays_near_zero_without_disturbance() {
-    for order in [ObserverOrder::First, ObserverOrder::Second] {
-        let mut pp = PlantParams::default();
-        pp.synthetic.enabled = false;
-        let r = simulate(
-            pp,
-            params(order, AlphaDotMode::Analytic),
-            Scheme::GaussSeidel,
-        );
-        let mut worst = [0.0f64; 4];
-        for o in &r.out {
-            for (i, w) in worst.iter_mut().enumerate() {
-                *w = w.max(o.disturbance_estimate[i].abs());
+    for level in [EstimateLevel::Force, EstimateLevel::Acceleration] {
+        for order in [ObserverOrder::First, ObserverOrder::Second] {
+            let mut pp = PlantParams::default();
+            pp.synthetic.enabled = false;
+            let mut cp = params(order, AlphaDotMode::Analytic);
+            cp.observer.level = level;
+            let r = simulate(pp, cp, Scheme::GaussSeidel);
+            let mut worst = [0.0f64; 4];
+            for o in &r.out {
+                for (i, w) in worst.iter_mut().enumerate() {
+                    *w = w.max(o.disturbance_estimate[i].abs());
+                }
             }
+            println!(
+                "d = 0, level {}, order {}: max |d_hat| X {:.2e} N, Y {:.2e} N, Z {:.2e} N, M {:.2e} N.m",
+                level.code(),
+                order.code(),
+                worst[0],
+                worst[1],
+                worst[2],
+                worst[3]
+            );
+            assert!(
+                worst[0] < 0.1 && worst[1] < 0.1 && worst[2] < 0.1,
+                "{level:?}: {worst:?}"
+            );
+            assert!(worst[3] < 0.05, "{level:?}: {worst:?}");
         }
-        println!(
-            "d = 0, order {}: max |d_hat| X {:.2e} N, Y {:.2e} N, Z {:.2e} N, M {:.2e} N.m",
-            order.code(),
-            worst[0],
-            worst[1],
-            worst[2],
-            worst[3]
-        );
-        assert!(
-            worst[0] < 0.1 && worst[1] < 0.1 && worst[2] < 0.1,
-            "{worst:?}"
-        );
-        assert!(worst[3] < 0.05, "{worst:?}");
     }
 }
 
@@ -520,12 +524,9 @@ fn observer_table_level(level: EstimateLevel) -> [[ObserverFigures; 4]; 2] {
     table.map(|row| row.map(|f| f.unwrap()))
 }
 
-fn observer_table() -> [[ObserverFigures; 4]; 2] {
-    observer_table_level(EstimateLevel::Acceleration)
-}
-
-/// With the eq 30 loads, for both observer levels (`observer.level` 0, the
-/// paper's acceleration-level NDO, the default; 1, force level):
+/// With the eq 30 loads, for both observer levels (`observer.level` 1, force,
+/// the default; 0, the paper's acceleration-level NDO), both observers
+/// warm-started from their first measurement (src/control/observer.rs):
 /// - the first-order steady-state error amplitude (max over [0.5, 2.5] s of
 ///   |d̂ − d|) agrees within 10% with the prediction (max over the same
 ///   samples of the superposition of the two lagged sinusoids of the channel,
@@ -539,10 +540,12 @@ fn observer_table() -> [[ObserverFigures; 4]; 2] {
 ///   Σ A_i ω_i/√(c² + ω_i²) plus 1% of max |d|) within 0.05 s of the start;
 /// - the second-order steady-state error is at least 5× smaller at the same c
 ///   on X, Y and M, and its error after its own settle time (same definition,
-///   with its bound Σ A_i ω_i²/(c² + ω_i²)) is below 3% of max |d|.
+///   with its bound Σ A_i ω_i²/(c² + ω_i²)) is below 3% of max |d|;
+/// - the paper's claim as SPEC 7 defines it: the second-order error
+///   max_{t ≥ 0.05 s} |d̂ − d| / max |d| is below 3% on X, Y and M.
 #[test]
 fn observer_error_matches_theory_and_order_two_beats_three_percent() {
-    for level in [EstimateLevel::Acceleration, EstimateLevel::Force] {
+    for level in [EstimateLevel::Force, EstimateLevel::Acceleration] {
         let table = observer_table_level(level);
         println!("observer.level = {} ({level:?})", level.code());
         println!("channel | max|d|  | order 1: settle, rel err after settle, after 0.05 s, ss meas/pred (single medium) | order 2: settle, rel err after settle, after 0.05 s, ss meas/pred");
@@ -600,30 +603,39 @@ fn observer_error_matches_theory_and_order_two_beats_three_percent() {
                 ch.name,
                 b.rel_after_settle
             );
+            assert!(
+                b.rel_after_50ms < 0.03,
+                "{} ({level:?}): order 2 relative error from 0.05 s {}",
+                ch.name,
+                b.rel_after_50ms
+            );
         }
     }
 }
 
 /// The observer's per-channel table for the FMU tests and the README: the
 /// relative error of each order is reported, and the first order is about
-/// what the lag formula says (X ≈ 11%, Y ≈ 11%, M ≈ 6%).
+/// what the lag formula says (X ≈ 11%, Y ≈ 11%, M ≈ 6%), at both levels.
 #[test]
 fn first_order_relative_error_is_the_lag_formula() {
-    let table = observer_table();
-    for (i, ch) in CHANNELS.iter().enumerate() {
-        if ch.name == "Z" {
-            continue;
+    for level in [EstimateLevel::Force, EstimateLevel::Acceleration] {
+        let table = observer_table_level(level);
+        for (i, ch) in CHANNELS.iter().enumerate() {
+            if ch.name == "Z" {
+                continue;
+            }
+            let a = table[0][i];
+            let predicted = predicted_bound(ch, ObserverOrder::First, 50.0) / a.max_d;
+            println!(
+                "level {}, {}: first-order relative error {:.2}% (bound formula {:.2}%)",
+                level.code(),
+                ch.name,
+                100.0 * a.rel_after_settle,
+                100.0 * predicted
+            );
+            assert!(a.rel_after_settle <= predicted + 0.011, "{level:?}");
+            assert!(a.rel_after_settle >= 0.5 * predicted, "{level:?}");
         }
-        let a = table[0][i];
-        let predicted = predicted_bound(ch, ObserverOrder::First, 50.0) / a.max_d;
-        println!(
-            "{}: first-order relative error {:.2}% (bound formula {:.2}%)",
-            ch.name,
-            100.0 * a.rel_after_settle,
-            100.0 * predicted
-        );
-        assert!(a.rel_after_settle <= predicted + 0.011);
-        assert!(a.rel_after_settle >= 0.5 * predicted);
     }
 }
 

@@ -85,8 +85,15 @@ fn gauss_seidel_matches_the_exact_and_the_analytic_solution() {
     let started = Instant::now();
     let out = uaav_run(&ssp, &dir.join("out"), &[]);
     let wall = started.elapsed();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    eprintln!("uaav run (3 FMUs, 1000 steps, Gauss-Seidel): {:.3} s wall", wall.as_secs_f64());
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    eprintln!(
+        "uaav run (3 FMUs, 1000 steps, Gauss-Seidel): {:.3} s wall",
+        wall.as_secs_f64()
+    );
     let table = Table::read(&dir.join("out"));
     assert_eq!(table.col("time")[N], 1.0);
     assert_eq!(table.col("time")[500], 500.0 * H);
@@ -112,7 +119,11 @@ fn jacobi_delays_feedthrough_by_one_step() {
     let dir = scratch("jacobi");
     let ssp = write_file(&dir, "chain.ssp", &chain_package());
     let out = uaav_run(&ssp, &dir.join("out"), &["--scheme", "jacobi"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let table = Table::read(&dir.join("out"));
     assert_matches(&table, &expected(0.2, 0.2, true), "jacobi");
     // lag1.y - lag1.x is the input lag1 holds: the source one step ago.
@@ -135,8 +146,16 @@ fn set_changes_a_parameter() {
         &dir.join("out"),
         &["--set", "lag1.T=0.05", "--set", "lag2.T=0.5"],
     );
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    assert_matches(&Table::read(&dir.join("out")), &expected(0.05, 0.5, false), "--set");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_matches(
+        &Table::read(&dir.join("out")),
+        &expected(0.05, 0.5, false),
+        "--set",
+    );
 }
 
 #[test]
@@ -144,7 +163,11 @@ fn stop_and_step_override_the_package_and_the_last_step_is_shortened() {
     let dir = scratch("grid");
     let ssp = write_file(&dir, "chain.ssp", &chain_package());
     let out = uaav_run(&ssp, &dir.join("out"), &["--stop", "0.25", "--step", "0.1"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let time = Table::read(&dir.join("out")).col("time");
     assert_eq!(time, [0.0, 0.1, 0.2, 0.25]);
     // 0.1 is not a binary fraction: t_k = k*h, never accumulated.
@@ -167,7 +190,10 @@ fn a_failing_step_names_component_function_and_time() {
         err.contains("component lag2: fmi2DoStep at t = 0.5 s returned fmi2Error"),
         "{err}"
     );
-    assert!(err.contains("injected step failure"), "FMU log attached: {err}");
+    assert!(
+        err.contains("injected step failure"),
+        "FMU log attached: {err}"
+    );
 }
 
 #[test]
@@ -211,10 +237,17 @@ fn an_algebraic_loop_is_refused_by_gauss_seidel() {
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("algebraic loop"), "{err}");
-    assert!(err.contains("a.y -> b.u") && err.contains("b.y -> a.u"), "{err}");
+    assert!(
+        err.contains("a.y -> b.u") && err.contains("b.y -> a.u"),
+        "{err}"
+    );
     // Jacobi breaks the loop with its delay.
     let out = uaav_run(&ssp, &dir.join("out"), &["--scheme", "jacobi"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     // A loop through a state (no feedthrough) is fine for Gauss-Seidel.
     let (_, bytes) = package(
         "StateLoop",
@@ -231,7 +264,11 @@ fn an_algebraic_loop_is_refused_by_gauss_seidel() {
     );
     let ssp = write_file(&dir, "state-loop.ssp", &bytes);
     let out = uaav_run(&ssp, &dir.join("out"), &[]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }
 
 #[test]
@@ -239,7 +276,11 @@ fn results_have_every_output_and_summary_is_valid_json() {
     let dir = scratch("files");
     let ssp = write_file(&dir, "chain.ssp", &chain_package());
     let out = uaav_run(&ssp, &dir.join("out"), &["--stop", "0.1"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let table = Table::read(&dir.join("out"));
     assert_eq!(
         table.columns,
@@ -280,7 +321,10 @@ fn library_api_returns_the_table_in_memory() {
     let ssp = write_file(&dir, "chain.ssp", &chain_package());
     let mut config = RunConfig::new(&ssp);
     config.scheme = Scheme::GaussSeidel;
-    config.set = vec!["lag1.T=0.05".parse().unwrap(), "lag2.T=0.5".parse().unwrap()];
+    config.set = vec![
+        "lag1.T=0.05".parse().unwrap(),
+        "lag2.T=0.5".parse().unwrap(),
+    ];
     let r = uaav::master::run(&config).expect("run");
     assert_eq!(r.rows(), N + 1);
     assert_eq!(r.steps, N);

@@ -10,15 +10,17 @@ use std::process::Command;
 
 use master_common::{chain_package, fixtures, package, scratch, write_file, Kind};
 use uaav::master::model::VarType;
-use uaav::master::ssp::{
-    ConnectorKind, Connection, Experiment, ParameterValue, Ssp, SSD_FILE,
-};
+use uaav::master::ssp::{Connection, ConnectorKind, Experiment, ParameterValue, Ssp, SSD_FILE};
 
 #[test]
 fn round_trip_keeps_the_structure() {
     let (written, bytes) = package(
         "Chain",
-        &[("lag2", Kind::Lag), ("lag1", Kind::Lag), ("src", Kind::Sine)],
+        &[
+            ("lag2", Kind::Lag),
+            ("lag1", Kind::Lag),
+            ("src", Kind::Sine),
+        ],
         &[
             Connection::new("lag1", "y", "lag2", "u"),
             Connection::new("src", "y", "lag1", "u"),
@@ -116,7 +118,10 @@ fn ssd_validates_against_the_ssp_schema() {
         .ok()
         .and_then(|mut d| d.next())
         .and_then(|e| e.ok())
-        .map(|e| e.path().join("site-packages/fmpy/ssp/schema/SystemStructureDescription.xsd"))
+        .map(|e| {
+            e.path()
+                .join("site-packages/fmpy/ssp/schema/SystemStructureDescription.xsd")
+        })
         .filter(|p| p.exists());
     let xmllint = Command::new("xmllint").arg("--version").output().is_ok();
     let (Some(schema), true) = (schema, xmllint) else {

@@ -166,7 +166,7 @@ pub struct ControllerParams {
     pub alpha_dot: AlphaDotMode,
     /// Command filter (`filter.omega`, `filter.zeta`), used in command-filter mode.
     pub filter: CommandFilterParams,
-    /// Disturbance observer (`observer.c`, `observer.order`).
+    /// Disturbance observer (`observer.c`, `observer.order`, `observer.level`).
     pub observer: ObserverParams,
     /// Roll/yaw PD (`rollYaw.*`).
     pub roll_yaw: RollYawParams,
@@ -394,8 +394,9 @@ impl<N: NominalDynamics> Controller<N> {
         self.committed.as_ref()
     }
 
-    /// Forget every sample: the next one starts the observer from d̂ = 0 and
-    /// the command filter at rest.
+    /// Forget every sample: the next one outputs d̂ = 0 and starts the
+    /// command filter at rest; the one after it warm-starts the observer
+    /// from its first measurement ([`super::observer`], "Warm start").
     pub fn reset(&mut self) {
         self.committed = None;
     }

@@ -1,8 +1,8 @@
 //! Trajectory-tracking control of the UAAV (SPEC section 4): the reference of
 //! eq 31, the 4-DOF model of eq 14 built from the plant physics, backstepping
 //! (eq 15–22) with analytic or command-filtered α̇₁ (eq 28), the nonlinear
-//! disturbance observer (eq 23–27) at acceleration level and sampled, and a
-//! roll/yaw PD regulator. See docs/controller.md.
+//! disturbance observer (eq 23–27, p = c·x₂, filtering at force level by
+//! default), sampled and warm-started, and a roll/yaw PD regulator. See docs/controller.md.
 #![deny(missing_docs)]
 //!
 //! - [`reference`](mod@reference): eq 31 (heights → NED) or an external reference.

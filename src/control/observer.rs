@@ -1,6 +1,7 @@
-//! Nonlinear disturbance observer (paper eq 23–27, after Chen 2000/2004), at
-//! acceleration level and discretized for a sampled loop (SPEC section 4,
-//! 8.5).
+//! Nonlinear disturbance observer (paper eq 23–27, after Chen 2000/2004), in
+//! the acceleration-level form of SPEC section 4 (filtering at force level
+//! by default, [`EstimateLevel`]), discretized for a sampled loop (SPEC
+//! section 4, 8.5) and warm-started from its first measurement.
 //!
 //! Continuous form. With p(x₂) = c·x₂ and L = ∂p/∂x₂ = c·I, the observer
 //! d̂_a = χ + p, χ̇ = −Lχ − L(p + f₂ + Bu) gives dd̂_a/dt = c(d_a − d̂_a),
@@ -28,6 +29,24 @@
 //!   A ω²/(c² + ω²).
 //! - order 0: no observer (d̂ = 0).
 //!
+//! Warm start. No measurement exists at the first sample t₀, so d̂(t₀) = 0.
+//! The first measurement (of the step [t₀, t₁]) initialises the state:
+//! d̂ = d_meas,1 (order 1 at t₁; order 2 at t₁ − h/2, extrapolated to t₁),
+//! and for order 2 ḋ̂ = 0. The filters then run unchanged. Starting the
+//! filters from d̂ = 0 would add a transient −d(t₀)·e^{−ct} (order 1) or
+//! −d(t₀)·(1 + ct)e^{−ct} plus the rate term below (order 2, double pole:
+//! 0.12 s to settle on the sway load of eq 30); the warm start leaves
+//! only the measurement error of the first step and, for order 2, the
+//! unknown rate: an error −ḋ(t₀)·t·e^{−ct}, at most |ḋ(t₀)|/(e c). ḋ̂ is not
+//! taken from the first two measurements: their difference over h amplifies
+//! any error of the first measurement by 1/h. That step is the one where τ
+//! does not yet cancel the disturbance, so errors proportional to the net
+//! force (model reduction: the 4-DOF B of eq 14 drops the ṙ column of the
+//! mass matrix, and the sway–yaw added mass makes the true sway response to
+//! a net force 12% larger) are largest in it: 0.3 N on the 2.5 N sway load
+//! of eq 30, a rate error of about 340 N/s at h = 1 ms. The rule is the same for any
+//! disturbance; [`super::Controller::reset`] restarts it.
+//!
 //! Level ([`EstimateLevel`]). The paper's NDO filters d_a and reports
 //! d̂ = M₄ d̂_a; while M₄ changes (the exit), that report carries an extra lag
 //! (1/c)Ṁ₄M₄⁻¹d. The force-level variant filters the same measurement
@@ -41,7 +60,7 @@ use serde::{Deserialize, Serialize};
 pub enum ObserverOrder {
     /// 0: no observer, d̂ = 0.
     Off,
-    /// 1: the paper's first-order NDO (eq 23–27) at acceleration level.
+    /// 1: the paper's first-order NDO (eq 23–27).
     #[default]
     First,
     /// 2: second-order (d, ḋ) extended-state observer, both poles at c.
@@ -137,11 +156,10 @@ pub struct ObserverState {
     /// Order 2: the instant the state refers to (the last mid-step); order 1:
     /// the last sample.
     pub t_meas: f64,
-    /// Number of measurements folded in so far (saturates at 2): the warm
-    /// start of [`ObserverParams::update`] uses the first one (order 1) or
-    /// the first two (order 2) to initialise the state.
-    #[serde(default)]
-    pub measurements: u8,
+    /// Whether a measurement has been folded in. `false` until the first
+    /// one, which [`ObserverParams::update`] then takes as the initial
+    /// estimate (the warm start of the module doc).
+    pub warm: bool,
 }
 
 impl ObserverState {
@@ -151,7 +169,7 @@ impl ObserverState {
             d: Vector4::zeros(),
             d_rate: Vector4::zeros(),
             t_meas: t0,
-            measurements: 0,
+            warm: false,
         }
     }
 }
@@ -176,6 +194,12 @@ impl ObserverParams {
     /// `t_meas` to the new midpoint over Δ, then correct with α = 1 − ρ²,
     /// β = (1 − ρ)², ρ = e^{−cΔ} (the discrete α-β tracker whose two poles are
     /// both at e^{−cΔ}, i.e. both continuous poles at −c).
+    ///
+    /// Warm start: on the first measurement (`s.warm == false`) both orders
+    /// take d̂ = `d_meas` instead of filtering it against the initial zero,
+    /// and order 2 sets ḋ̂ = 0 (at the mid-step, t_k − h/2); from the second
+    /// measurement on, the filters above run unchanged (c stays the
+    /// bandwidth). Module doc, "Warm start".
     pub fn update(
         &self,
         s: &ObserverState,
@@ -183,26 +207,20 @@ impl ObserverParams {
         h: f64,
         d_meas: &Vector4<f64>,
     ) -> ObserverState {
-        let warm = std::env::var("UAAV_WARM").unwrap_or_default();
-        let n = s.measurements;
-        let next = n.saturating_add(1).min(2);
         match self.order {
             ObserverOrder::Off => ObserverState::zero(t_k),
             ObserverOrder::First => {
-                if n == 0 && warm != "cold" {
-                    return ObserverState {
-                        d: *d_meas,
-                        d_rate: Vector4::zeros(),
-                        t_meas: t_k,
-                        measurements: next,
-                    };
-                }
-                let g = -(-self.c * h).exp_m1();
+                let d = if s.warm {
+                    let g = -(-self.c * h).exp_m1();
+                    s.d + (d_meas - s.d) * g
+                } else {
+                    *d_meas
+                };
                 ObserverState {
-                    d: s.d + (d_meas - s.d) * g,
+                    d,
                     d_rate: Vector4::zeros(),
                     t_meas: t_k,
-                    measurements: next,
+                    warm: true,
                 }
             }
             ObserverOrder::Second => {
@@ -211,20 +229,12 @@ impl ObserverParams {
                 if dt <= 0.0 {
                     return *s;
                 }
-                if n == 0 && warm != "cold" {
+                if !s.warm {
                     return ObserverState {
                         d: *d_meas,
                         d_rate: Vector4::zeros(),
                         t_meas: t_mid,
-                        measurements: next,
-                    };
-                }
-                if n == 1 && warm == "two" {
-                    return ObserverState {
-                        d: *d_meas,
-                        d_rate: (d_meas - s.d) / dt,
-                        t_meas: t_mid,
-                        measurements: next,
+                        warm: true,
                     };
                 }
                 let rho = (-self.c * dt).exp();
@@ -236,7 +246,7 @@ impl ObserverParams {
                     d: d_pred + innov * alpha,
                     d_rate: s.d_rate + innov * (beta / dt),
                     t_meas: t_mid,
-                    measurements: next,
+                    warm: true,
                 }
             }
         }
@@ -286,6 +296,53 @@ mod tests {
         let e = run(ObserverOrder::First, w);
         let theory = w / (50.0f64.powi(2) + w * w).sqrt();
         assert!((e / theory - 1.0).abs() < 0.05, "{e} vs {theory}");
+    }
+
+    /// Warm start: the first measurement is the estimate (both orders), so a
+    /// constant disturbance is exact from the first measurement on; order 2
+    /// starts with ḋ̂ = 0, so on a ramp its error is −ḋ t e^{−ct} (t from the
+    /// first measurement), at most |ḋ|/(e c), and below 1% of that by 0.2 s.
+    #[test]
+    fn warm_start_from_first_measurement() {
+        let h = 1e-3;
+        for order in [ObserverOrder::First, ObserverOrder::Second] {
+            let p = ObserverParams {
+                order,
+                ..Default::default()
+            };
+            let s0 = ObserverState::zero(0.0);
+            assert_eq!(p.estimate(&s0, 0.0), Vector4::zeros());
+            let d = Vector4::new(2.5, -1.0, 0.02, 0.25);
+            let mut s = s0;
+            for k in 1..=100 {
+                let t = k as f64 * h;
+                s = p.update(&s, t, h, &d);
+                let e = (p.estimate(&s, t) - d).amax();
+                assert!(e < 1e-12, "{order:?}: constant d, error {e} at step {k}");
+            }
+            // A ramp d = r t: the step mean is d at the mid-step.
+            let r = 30.0;
+            let mut s = s0;
+            let mut worst: f64 = 0.0;
+            for k in 1..=300 {
+                let t = k as f64 * h;
+                s = p.update(&s, t, h, &Vector4::repeat(r * (t - 0.5 * h)));
+                let e = (p.estimate(&s, t)[0] - r * t).abs();
+                worst = worst.max(e);
+                if k == 1 {
+                    assert!(s.warm && s.d_rate == Vector4::zeros());
+                }
+                if order == ObserverOrder::Second && t >= 0.2 {
+                    assert!(e < 0.01 * r / (std::f64::consts::E * p.c), "{e} at {t}");
+                }
+            }
+            let bound = match order {
+                // The lag r/c of the ramp, reached from below.
+                ObserverOrder::First => r / p.c,
+                _ => r / (std::f64::consts::E * p.c),
+            };
+            assert!(worst <= 1.05 * bound, "{order:?}: {worst} vs {bound}");
+        }
     }
 
     #[test]

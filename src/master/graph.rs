@@ -162,10 +162,7 @@ fn find_cycle(before: &[Vec<usize>], done: &[bool], links: &[Link]) -> Vec<Strin
     let start = (0..links.len()).find(|&j| !done[j]).unwrap_or(0);
     let mut path = vec![start];
     let mut j = start;
-    loop {
-        let Some(&p) = before[j].iter().find(|&&i| !done[i]) else {
-            break;
-        };
+    while let Some(&p) = before[j].iter().find(|&&i| !done[i]) {
         if let Some(pos) = path.iter().position(|&k| k == p) {
             let mut cycle: Vec<usize> = path[pos..].to_vec();
             cycle.reverse();

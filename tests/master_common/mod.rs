@@ -37,7 +37,9 @@ pub fn fixtures() -> &'static Fixtures {
         let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
         let mut cmd = Command::new(cargo);
         cmd.current_dir(env!("CARGO_MANIFEST_DIR"))
-            .args(["build", "--locked", "--lib", "--bins", "-p", "fmu-sine", "-p", "fmu-lag"])
+            .args([
+                "build", "--locked", "--lib", "--bins", "-p", "fmu-sine", "-p", "fmu-lag",
+            ])
             .arg("--target-dir")
             .arg(target);
         if release {
@@ -50,7 +52,10 @@ pub fn fixtures() -> &'static Fixtures {
             let binary = std::fs::read(&lib).unwrap_or_else(|e| panic!("{}: {e}", lib.display()));
             let printer = profile_dir.join(format!("{krate}-xml"));
             let text = |args: &[&str]| {
-                let out = Command::new(&printer).args(args).output().expect("run XML printer");
+                let out = Command::new(&printer)
+                    .args(args)
+                    .output()
+                    .expect("run XML printer");
                 assert!(out.status.success());
                 String::from_utf8(out.stdout).expect("UTF-8")
             };
@@ -73,8 +78,11 @@ pub fn pack(id: &str, xml: &str, binary: &[u8], doc: &str) -> Vec<u8> {
         .unix_permissions(0o644);
     zip.start_file("modelDescription.xml", file).unwrap();
     zip.write_all(xml.as_bytes()).unwrap();
-    zip.start_file(format!("binaries/linux64/{id}.so"), file.unix_permissions(0o755))
-        .unwrap();
+    zip.start_file(
+        format!("binaries/linux64/{id}.so"),
+        file.unix_permissions(0o755),
+    )
+    .unwrap();
     zip.write_all(binary).unwrap();
     zip.start_file("documentation/index.html", file).unwrap();
     zip.write_all(doc.as_bytes()).unwrap();
@@ -125,7 +133,11 @@ pub fn package(
 pub fn chain_package() -> Vec<u8> {
     package(
         "Chain",
-        &[("lag2", Kind::Lag), ("lag1", Kind::Lag), ("src", Kind::Sine)],
+        &[
+            ("lag2", Kind::Lag),
+            ("lag1", Kind::Lag),
+            ("src", Kind::Sine),
+        ],
         &[
             Connection::new("lag1", "y", "lag2", "u"),
             Connection::new("src", "y", "lag1", "u"),
@@ -141,11 +153,7 @@ pub fn chain_package() -> Vec<u8> {
 
 /// A fresh scratch directory under the target directory.
 pub fn scratch(name: &str) -> PathBuf {
-    let dir = uaav_exe()
-        .parent()
-        .unwrap()
-        .join("master-tests")
-        .join(name);
+    let dir = uaav_exe().parent().unwrap().join("master-tests").join(name);
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
