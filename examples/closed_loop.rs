@@ -40,9 +40,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         None => Box::new(std::io::stdout().lock()),
     };
     let states = "eta.x,eta.y,eta.z,eta.phi,eta.theta,eta.psi,nu.u,nu.v,nu.w,nu.p,nu.q,nu.r";
-    let dist = "disturbance.X,disturbance.Y,disturbance.Z,disturbance.K,disturbance.M,disturbance.N";
-    let est = "disturbanceEstimate.X,disturbanceEstimate.Y,disturbanceEstimate.Z,disturbanceEstimate.M";
-    writeln!(w, "time,{states},tau.X,tau.Y,tau.Z,tau.K,tau.M,tau.N,{dist},{est},immersion")?;
+    let dist =
+        "disturbance.X,disturbance.Y,disturbance.Z,disturbance.K,disturbance.M,disturbance.N";
+    let est =
+        "disturbanceEstimate.X,disturbanceEstimate.Y,disturbanceEstimate.Z,disturbanceEstimate.M";
+    writeln!(
+        w,
+        "time,{states},tau.X,tau.Y,tau.Z,tau.K,tau.M,tau.N,{dist},{est},immersion"
+    )?;
     for k in 0..=n {
         let t = k as f64 * h;
         let c = ctrl.commit(t, &x, &ext)?;

@@ -4,6 +4,7 @@
 //! 12(1), 60. Equation numbers "(eq N)" are the paper's.
 
 pub mod control;
+pub mod interface;
 #[cfg(feature = "cli")]
 pub mod master;
 pub mod physics;

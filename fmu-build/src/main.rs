@@ -8,12 +8,12 @@
 
 use std::error::Error;
 use std::fs;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use zip::write::SimpleFileOptions;
-use zip::{CompressionMethod, DateTime, ZipWriter};
+use uaav::interface::closed_loop_connections;
+use uaav::master::package::pack_fmu;
+use uaav::master::ssp::{self, Connection, Experiment, SspFmu, SystemStructure};
 
 /// One FMU of the workspace: where its code is and how to describe it.
 struct FmuCrate {
@@ -78,6 +78,7 @@ fn run() -> Result<(), Box<dyn Error>> {
     fs::create_dir_all(&out_dir)?;
     let md_dir = workspace.join("modelDescription");
     fs::create_dir_all(&md_dir)?;
+    let mut archives = Vec::new();
     for fmu in FMUS {
         let xml = (fmu.model_description)();
         write_if_changed(
@@ -88,38 +89,41 @@ fn run() -> Result<(), Box<dyn Error>> {
             .join("release")
             .join(format!("lib{}.so", fmu.package.replace('-', "_")));
         let binary = fs::read(&lib).map_err(|e| format!("{}: {e}", lib.display()))?;
-        let archive = pack(fmu.model_identifier, &xml, &binary, &(fmu.documentation)())?;
+        let archive = pack_fmu(fmu.model_identifier, &xml, &binary, &(fmu.documentation)())?;
         let path = out_dir.join(format!("{}.fmu", fmu.model_identifier));
         write_if_changed(&path, &archive)?;
         println!("fmu-build: {} ({} bytes)", path.display(), archive.len());
+        archives.push(archive);
     }
-    Ok(())
-}
 
-/// The FMU archive: modelDescription.xml, the linux64 binary and the
-/// documentation, in this order, with fixed metadata.
-fn pack(id: &str, xml: &str, binary: &[u8], doc: &str) -> zip::result::ZipResult<Vec<u8>> {
-    let mut zip = ZipWriter::new(std::io::Cursor::new(Vec::new()));
-    let file = SimpleFileOptions::default()
-        .compression_method(CompressionMethod::Deflated)
-        .last_modified_time(DateTime::default())
-        .unix_permissions(0o644);
-    let dir = file
-        .compression_method(CompressionMethod::Stored)
-        .unix_permissions(0o755);
-    zip.start_file("modelDescription.xml", file)?;
-    zip.write_all(xml.as_bytes())?;
-    zip.add_directory("binaries/", dir)?;
-    zip.add_directory("binaries/linux64/", dir)?;
-    zip.start_file(
-        format!("binaries/linux64/{id}.so"),
-        file.unix_permissions(0o755),
-    )?;
-    zip.write_all(binary)?;
-    zip.add_directory("documentation/", dir)?;
-    zip.start_file("documentation/index.html", file)?;
-    zip.write_all(doc.as_bytes())?;
-    Ok(zip.finish()?.into_inner())
+    // The closed loop of SPEC 5 as an SSP 1.0 package, default experiment of
+    // SPEC 6 (0 ... 2.5 s, 1 ms).
+    let fmus = [
+        SspFmu {
+            component: "plant",
+            file_name: "UaavPlant.fmu",
+            bytes: &archives[0],
+        },
+        SspFmu {
+            component: "controller",
+            file_name: "UaavController.fmu",
+            bytes: &archives[1],
+        },
+    ];
+    let connections: Vec<Connection> = closed_loop_connections("plant", "controller")
+        .map(|(a, x, b, y)| Connection::new(a, x, b, y))
+        .collect();
+    let experiment = Experiment {
+        start_time: Some(0.0),
+        stop_time: Some(2.5),
+        step_size: Some(1e-3),
+    };
+    let structure = SystemStructure::from_fmus("UaavClosedLoop", &fmus, &connections, experiment)?;
+    let package = ssp::write(&structure, &fmus)?;
+    let path = out_dir.join("UaavClosedLoop.ssp");
+    write_if_changed(&path, &package)?;
+    println!("fmu-build: {} ({} bytes)", path.display(), package.len());
+    Ok(())
 }
 
 /// Writes `bytes` unless the file already holds exactly them (keeps mtimes

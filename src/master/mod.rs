@@ -8,7 +8,8 @@
 //! - [`fmu`] loads an FMU with the `fmi` crate and checks every call;
 //! - [`graph`] resolves the connections and orders them for Gauss–Seidel;
 //! - [`run`](mod@run) is the communication loop;
-//! - [`output`] writes `results.csv` and `summary.json`.
+//! - [`output`] writes `results.csv` and `summary.json`;
+//! - [`package`] writes FMU archives the way fmu-build does.
 //!
 //! Nothing here knows the UAAV FMUs: the master runs whatever FMUs the
 //! SSP names, wired by its connections.
@@ -19,6 +20,7 @@ pub mod fmu;
 pub mod graph;
 pub mod model;
 pub mod output;
+pub mod package;
 pub mod run;
 pub mod ssp;
 

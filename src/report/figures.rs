@@ -119,9 +119,47 @@ fn phase_intervals(time: &[f64], phases: &[i32]) -> Vec<Interval> {
     out
 }
 
+/// Number of buckets of [`decimate`]: about one per pixel column pair.
+const MAX_BUCKETS: usize = 700;
+
+/// At most ~2·`buckets` points of (t, y) that keep its shape: the series
+/// is cut into `buckets` runs of consecutive samples and each run keeps its
+/// smallest and largest y (in time order), so peaks survive. Thick lines of
+/// plotters' bitmap backend look ragged when drawn through thousands of
+/// sub-pixel segments; this avoids that without losing extremes.
+fn decimate(t: &[f64], y: &[f64], buckets: usize) -> Vec<(f64, f64)> {
+    let n = t.len().min(y.len());
+    if n <= 2 * buckets.max(1) {
+        return t.iter().copied().zip(y.iter().copied()).take(n).collect();
+    }
+    let size = n.div_ceil(buckets);
+    let mut out = Vec::with_capacity(2 * buckets + 2);
+    for start in (0..n).step_by(size) {
+        let end = (start + size).min(n);
+        let (mut lo, mut hi) = (start, start);
+        for k in start..end {
+            // NaN compares false: a NaN sample is never chosen unless first.
+            if y[k] < y[lo] {
+                lo = k;
+            }
+            if y[k] > y[hi] {
+                hi = k;
+            }
+        }
+        let (a, b) = if lo <= hi { (lo, hi) } else { (hi, lo) };
+        out.push((t[a], y[a]));
+        if b != a {
+            out.push((t[b], y[b]));
+        }
+    }
+    if out.last().map(|p| p.0) != Some(t[n - 1]) {
+        out.push((t[n - 1], y[n - 1]));
+    }
+    out
+}
+
 /// One curve of a time panel.
 struct Curve {
-    label: Option<String>,
     points: Vec<(f64, f64)>,
     colour: RGBColor,
     width: u32,
@@ -129,11 +167,10 @@ struct Curve {
 }
 
 impl Curve {
-    /// A solid curve of `y` against `t`.
-    fn new(label: impl Into<String>, t: &[f64], y: &[f64], colour: RGBColor) -> Curve {
+    /// A solid curve of `y` against `t`, thinned by [`decimate`].
+    fn new(t: &[f64], y: &[f64], colour: RGBColor) -> Curve {
         Curve {
-            label: Some(label.into()),
-            points: t.iter().copied().zip(y.iter().copied()).collect(),
+            points: decimate(t, y, MAX_BUCKETS),
             colour,
             width: 2,
             dashed: false,
@@ -153,15 +190,14 @@ struct Panel<'p> {
     y_desc: String,
     curves: Vec<Curve>,
     phases: Option<&'p [Interval]>,
-    /// A shaded horizontal band (lo, hi) with its legend label.
-    band: Option<(f64, f64, String)>,
+    /// A shaded horizontal band (lo, hi).
+    band: Option<(f64, f64)>,
     /// Vertical marker lines (t, colour).
     vlines: Vec<(f64, RGBColor)>,
     /// Fixed y range; otherwise fitted to the curves.
     y_range: Option<(f64, f64)>,
     /// The smallest y span of a fitted range.
     min_span: f64,
-    legend: SeriesLabelPosition,
 }
 
 impl<'p> Panel<'p> {
@@ -176,7 +212,6 @@ impl<'p> Panel<'p> {
             vlines: Vec::new(),
             y_range: None,
             min_span: 1e-9,
-            legend: SeriesLabelPosition::UpperRight,
         }
     }
 }
@@ -322,7 +357,12 @@ impl<'a> RunData<'a> {
     fn new(table: &'a Table) -> Result<Self, ReportError> {
         let t = table.time();
         let phases = table.phases()?;
-        let first = |p: i32| t.iter().zip(&phases).find(|(_, &q)| q >= p).map(|(&t, _)| t);
+        let first = |p: i32| {
+            t.iter()
+                .zip(&phases)
+                .find(|(_, &q)| q >= p)
+                .map(|(&t, _)| t)
+        };
         Ok(RunData {
             table,
             phases: phase_intervals(t, &phases),
@@ -414,7 +454,9 @@ pub fn draw_all(
         Ok(())
     };
     figure(TRAJECTORY_3D, (1700, 800), &|a| trajectory(a, &r1))?;
-    figure(TRACKING_XYH, (1600, 1150), &|a| tracking_xyh(a, &r1, r2.as_ref()))?;
+    figure(TRACKING_XYH, (1600, 1150), &|a| {
+        tracking_xyh(a, &r1, r2.as_ref())
+    })?;
     figure(THETA, (1400, 850), &|a| tracking_theta(a, &r1, r2.as_ref()))?;
     for c in OBSERVER_CHANNELS {
         figure(&observer_file(c), (1400, 900), &|a| {
@@ -528,7 +570,9 @@ fn trajectory(area: &Area<'_>, r: &RunData<'_>) -> DrawResult<()> {
         if k < 3 && !legend_done[k] {
             legend_done[k] = true;
             anno.label(format!("phase {}: {}", p, PHASE_NAMES[k]))
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], line_style(c, 3)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 22, y)], line_style(c, 3))
+                });
         }
     }
     for &(k, name, c) in &marks {
@@ -676,7 +720,10 @@ fn tracking_xyh(area: &Area<'_>, r: &RunData<'_>, r2: Option<&RunData<'_>>) -> D
 
 /// Fig (c): θ against θ_d with the phases shaded, and the error.
 fn tracking_theta(area: &Area<'_>, r: &RunData<'_>, r2: Option<&RunData<'_>>) -> DrawResult<()> {
-    let body = titled(area, "Pitch tracking through the three phases (paper fig 5a)")?;
+    let body = titled(
+        area,
+        "Pitch tracking through the three phases (paper fig 5a)",
+    )?;
     let (top, bottom) = body.split_vertically(body.dim_in_pixel().1 as i32 * 55 / 100);
     let deg = |v: &[f64]| v.iter().map(|a| a.to_degrees()).collect::<Vec<f64>>();
     let th = deg(r.col("plant.eta.theta")?);
@@ -711,12 +758,7 @@ fn tracking_theta(area: &Area<'_>, r: &RunData<'_>, r2: Option<&RunData<'_>>) ->
 
 /// Fig (d): disturbance estimate against applied on channel `c`, and the
 /// estimation error in % of max |d|.
-fn observer(
-    area: &Area<'_>,
-    c: &str,
-    r: &RunData<'_>,
-    r2: Option<&RunData<'_>>,
-) -> DrawResult<()> {
+fn observer(area: &Area<'_>, c: &str, r: &RunData<'_>, r2: Option<&RunData<'_>>) -> DrawResult<()> {
     let (what, unit, fig) = match c {
         "X" => ("surge force X", "N", "6"),
         "Y" => ("sway force Y", "N", "6"),
@@ -761,7 +803,13 @@ fn observer(
     let mut late_max = late1;
     if let Some(r2) = r2 {
         curves.push(
-            Curve::new(format!("estimate, {LABEL2}"), r2.t(), r2.col(&e_name)?, RUN2).dashed(),
+            Curve::new(
+                format!("estimate, {LABEL2}"),
+                r2.t(),
+                r2.col(&e_name)?,
+                RUN2,
+            )
+            .dashed(),
         );
         let (e2, late2) = rel(r2)?;
         late_max = late_max.max(late2);
@@ -819,11 +867,7 @@ fn control(area: &Area<'_>, r: &RunData<'_>, r2: Option<&RunData<'_>>) -> DrawRe
         if let Some(r2) = r2 {
             curves.push(Curve::new(LABEL2, r2.t(), r2.col(&name)?, RUN2).dashed());
         }
-        let mut p = Panel::new(
-            format!("τ {c}: {what}"),
-            format!("τ {c} ({unit})"),
-            curves,
-        );
+        let mut p = Panel::new(format!("τ {c}: {what}"), format!("τ {c} ({unit})"), curves);
         p.phases = (i == 0).then_some(r.phases.as_slice());
         p.vlines = r.exit_lines();
         p.min_span = 1.0;

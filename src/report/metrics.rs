@@ -287,7 +287,9 @@ pub fn summarize(run: &Table) -> Result<Summary, ReportError> {
         Ok(tracking_metrics(t, &tracking_error(run, a)?))
     };
     let tau = |c: &str| -> Result<f64, ReportError> {
-        Ok(max_abs(run.require(&format!("controller.tau.{c}"))?.iter().copied()))
+        Ok(max_abs(
+            run.require(&format!("controller.tau.{c}"))?.iter().copied(),
+        ))
     };
     let tau_opt = |c: &str| {
         run.column(&format!("controller.tau.{c}"))

@@ -138,7 +138,13 @@ impl Table {
                 data.len()
             )));
         }
-        let column = |j: usize| data.iter().skip(j).step_by(n).copied().collect::<Vec<f64>>();
+        let column = |j: usize| {
+            data.iter()
+                .skip(j)
+                .step_by(n)
+                .copied()
+                .collect::<Vec<f64>>()
+        };
         let columns = (1..n)
             .map(|j| (names[j].as_ref().to_string(), column(j)))
             .collect();
@@ -165,10 +171,13 @@ impl Table {
         for (i, line) in lines {
             let before = data.len();
             for field in line.split(',') {
-                let v = field.trim().parse::<f64>().map_err(|_| ReportError::Parse {
-                    line: i + 1,
-                    message: format!("`{}` is not a number", field.trim()),
-                })?;
+                let v = field
+                    .trim()
+                    .parse::<f64>()
+                    .map_err(|_| ReportError::Parse {
+                        line: i + 1,
+                        message: format!("`{}` is not a number", field.trim()),
+                    })?;
                 data.push(v);
             }
             if data.len() - before != names.len() {

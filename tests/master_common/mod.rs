@@ -3,14 +3,11 @@
 //! packages of small systems made of them, and running the `uaav` binary.
 #![allow(dead_code)]
 
-use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::OnceLock;
 
 use uaav::master::ssp::{self, Connection, Experiment, SspFmu, SystemStructure};
-use zip::write::SimpleFileOptions;
-use zip::{CompressionMethod, DateTime, ZipWriter};
 
 /// The packed fixture FMUs.
 pub struct Fixtures {
@@ -68,25 +65,9 @@ pub fn fixtures() -> &'static Fixtures {
     })
 }
 
-/// An FMU archive (modelDescription.xml, the linux64 binary, the
-/// documentation) with fixed metadata; the layout fmu-build writes.
+/// An FMU archive in the layout fmu-build writes.
 pub fn pack(id: &str, xml: &str, binary: &[u8], doc: &str) -> Vec<u8> {
-    let mut zip = ZipWriter::new(std::io::Cursor::new(Vec::new()));
-    let file = SimpleFileOptions::default()
-        .compression_method(CompressionMethod::Deflated)
-        .last_modified_time(DateTime::default())
-        .unix_permissions(0o644);
-    zip.start_file("modelDescription.xml", file).unwrap();
-    zip.write_all(xml.as_bytes()).unwrap();
-    zip.start_file(
-        format!("binaries/linux64/{id}.so"),
-        file.unix_permissions(0o755),
-    )
-    .unwrap();
-    zip.write_all(binary).unwrap();
-    zip.start_file("documentation/index.html", file).unwrap();
-    zip.write_all(doc.as_bytes()).unwrap();
-    zip.finish().unwrap().into_inner()
+    uaav::master::package::pack_fmu(id, xml, binary, doc).expect("pack the FMU")
 }
 
 /// Which fixture a component instantiates.
