@@ -161,7 +161,7 @@
     </ScalarVariable>
     <!-- index 23 -->
     <ScalarVariable name="eta.z" valueReference="22" description="Measured down position (z &gt; 0 under water)" causality="input" variability="continuous">
-      <Real unit="m" start="0.0"/>
+      <Real unit="m" start="2.0"/>
     </ScalarVariable>
     <!-- index 24 -->
     <ScalarVariable name="eta.phi" valueReference="23" description="Measured roll angle (eq 2)" causality="input" variability="continuous">
@@ -169,7 +169,7 @@
     </ScalarVariable>
     <!-- index 25 -->
     <ScalarVariable name="eta.theta" valueReference="24" description="Measured pitch angle" causality="input" variability="continuous">
-      <Real unit="rad" start="0.0"/>
+      <Real unit="rad" start="0.698"/>
     </ScalarVariable>
     <!-- index 26 -->
     <ScalarVariable name="eta.psi" valueReference="25" description="Measured yaw angle" causality="input" variability="continuous">
@@ -177,7 +177,7 @@
     </ScalarVariable>
     <!-- index 27 -->
     <ScalarVariable name="nu.u" valueReference="26" description="Measured surge velocity" causality="input" variability="continuous">
-      <Real unit="m/s" start="0.0"/>
+      <Real unit="m/s" start="0.169"/>
     </ScalarVariable>
     <!-- index 28 -->
     <ScalarVariable name="nu.v" valueReference="27" description="Measured sway velocity" causality="input" variability="continuous">
@@ -185,7 +185,7 @@
     </ScalarVariable>
     <!-- index 29 -->
     <ScalarVariable name="nu.w" valueReference="28" description="Measured heave velocity" causality="input" variability="continuous">
-      <Real unit="m/s" start="0.0"/>
+      <Real unit="m/s" start="0.1333"/>
     </ScalarVariable>
     <!-- index 30 -->
     <ScalarVariable name="nu.p" valueReference="29" description="Measured roll rate" causality="input" variability="continuous">

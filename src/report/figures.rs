@@ -18,7 +18,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-use plotters::coord::Shift;
+use plotters::coord::{CoordTranslate, Shift};
 use plotters::prelude::*;
 
 use super::metrics::{OBSERVER_BAND, OBSERVER_CHANNELS, OBSERVER_SKIP_S};
@@ -158,6 +158,42 @@ fn decimate(t: &[f64], y: &[f64], buckets: usize) -> Vec<(f64, f64)> {
     out
 }
 
+/// The points of `points` whose pixels, under `coord`, lie at least
+/// [`MIN_SEGMENT_PX`] from the previously kept one, and the last point.
+/// plotters' bitmap backend outlines a thick line as a polygon with vertices
+/// on whole pixels; sub-pixel segments make that outline spiky, so a line
+/// is drawn through pixel-spaced points only.
+fn pixel_thin<C: CoordTranslate>(
+    coord: &C,
+    points: impl IntoIterator<Item = C::From>,
+) -> Vec<C::From>
+where
+    C::From: Clone,
+{
+    let mut out: Vec<C::From> = Vec::new();
+    let mut last_px: Option<(i32, i32)> = None;
+    let mut pending: Option<C::From> = None;
+    for p in points {
+        let px = coord.translate(&p);
+        let far = last_px.is_none_or(|(a, b)| {
+            let (dx, dy) = ((px.0 - a) as f64, (px.1 - b) as f64);
+            dx * dx + dy * dy >= MIN_SEGMENT_PX * MIN_SEGMENT_PX
+        });
+        if far {
+            out.push(p);
+            last_px = Some(px);
+            pending = None;
+        } else {
+            pending = Some(p);
+        }
+    }
+    out.extend(pending);
+    out
+}
+
+/// Smallest distance between consecutive vertices of a drawn line (px).
+const MIN_SEGMENT_PX: f64 = 3.0;
+
 /// One curve of a time panel.
 struct Curve {
     points: Vec<(f64, f64)>,
@@ -247,7 +283,8 @@ fn line_style(colour: RGBColor, width: u32) -> ShapeStyle {
     }
 }
 
-/// Draws one time panel over [t0, t1].
+/// Draws one time panel over [t0, t1] (no legend: the figure has one, see
+/// [`titled`]).
 fn draw_panel(area: &Area<'_>, (t0, t1): (f64, f64), p: &Panel<'_>) -> DrawResult<()> {
     let (y0, y1) = p.y_range.unwrap_or_else(|| {
         fit_range(
@@ -258,9 +295,10 @@ fn draw_panel(area: &Area<'_>, (t0, t1): (f64, f64), p: &Panel<'_>) -> DrawResul
         )
     });
     let mut chart = ChartBuilder::on(area)
-        .caption(&p.title, (FONT, 22))
-        .margin(12)
-        .x_label_area_size(48)
+        .caption(&p.title, (FONT, 21))
+        .margin(10)
+        .margin_right(24)
+        .x_label_area_size(46)
         .y_label_area_size(86)
         .build_cartesian_2d(t0..t1, y0..y1)?;
     chart
@@ -269,80 +307,127 @@ fn draw_panel(area: &Area<'_>, (t0, t1): (f64, f64), p: &Panel<'_>) -> DrawResul
         .y_desc(&p.y_desc)
         .label_style((FONT, 15))
         .axis_desc_style((FONT, 17))
-        .light_line_style(RGBColor(238, 238, 238))
-        .bold_line_style(RGBColor(210, 210, 210))
+        .max_light_lines(4)
+        .light_line_style(RGBColor(240, 240, 240))
+        .bold_line_style(RGBColor(205, 205, 205))
         .draw()?;
     if let Some(intervals) = p.phases {
-        for iv in intervals {
-            let fill = phase_colour(iv.phase).mix(0.13).filled();
-            chart.draw_series(std::iter::once(Rectangle::new(
+        chart.draw_series(intervals.iter().map(|iv| {
+            Rectangle::new(
                 [(iv.t0, y0), (iv.t1, y1)],
-                fill,
-            )))?;
-        }
-        let mut seen = [false; 3];
-        for iv in intervals {
-            let k = (iv.phase - 1) as usize;
-            if k < 3 && !seen[k] {
-                seen[k] = true;
-                let c = PHASE_COLOURS[k];
-                chart
-                    .draw_series(std::iter::empty::<Rectangle<(f64, f64)>>())?
-                    .label(format!("phase {}: {}", k + 1, PHASE_NAMES[k]))
-                    .legend(move |(x, y)| {
-                        Rectangle::new([(x, y - 6), (x + 22, y + 6)], c.mix(0.35).filled())
-                    });
-            }
-        }
+                phase_colour(iv.phase).mix(PHASE_ALPHA).filled(),
+            )
+        }))?;
     }
-    if let Some((lo, hi, label)) = &p.band {
-        let grey = RGBColor(120, 120, 120);
-        chart
-            .draw_series(std::iter::once(Rectangle::new(
-                [(t0, *lo), (t1, *hi)],
-                grey.mix(0.18).filled(),
-            )))?
-            .label(label.clone())
-            .legend(move |(x, y)| {
-                Rectangle::new([(x, y - 6), (x + 22, y + 6)], grey.mix(0.35).filled())
-            });
+    if let Some((lo, hi)) = p.band {
+        chart.draw_series(std::iter::once(Rectangle::new(
+            [(t0, lo), (t1, hi)],
+            BAND.mix(0.2).filled(),
+        )))?;
     }
     for &(t, c) in &p.vlines {
         chart.draw_series(DashedLineSeries::new(
             [(t, y0), (t, y1)],
+            5,
             4,
-            4,
-            line_style(c, 1),
+            line_style(c, 2),
         ))?;
     }
-    let mut labelled = p.band.is_some() || p.phases.is_some();
     for c in &p.curves {
         let style = line_style(c.colour, c.width);
-        let anno = if c.dashed {
-            chart.draw_series(DashedLineSeries::new(c.points.iter().copied(), 9, 6, style))?
+        let points = pixel_thin(chart.as_coord_spec(), c.points.iter().copied());
+        if c.dashed {
+            chart.draw_series(DashedLineSeries::new(points, 9, 6, style))?;
         } else {
-            chart.draw_series(LineSeries::new(c.points.iter().copied(), style))?
-        };
-        if let Some(label) = &c.label {
-            labelled = true;
-            let dashed = c.dashed;
-            anno.label(label.clone()).legend(move |(x, y)| {
-                let end = if dashed { x + 9 } else { x + 22 };
-                PathElement::new(vec![(x, y), (end, y)], style)
-            });
+            chart.draw_series(LineSeries::new(points, style))?;
         }
     }
-    if labelled {
-        chart
-            .configure_series_labels()
-            .position(p.legend.clone())
-            .background_style(WHITE.mix(0.88))
-            .border_style(RGBColor(150, 150, 150))
-            .label_font((FONT, 15))
-            .margin(8)
-            .draw()?;
-    }
     Ok(())
+}
+
+/// Opacity of the phase shading.
+const PHASE_ALPHA: f64 = 0.14;
+/// Colour of the observer's ±3 % band.
+const BAND: RGBColor = RGBColor(110, 110, 110);
+
+/// A sample drawn before a legend label.
+#[derive(Debug, Clone, Copy)]
+enum Key {
+    /// A solid line.
+    Line(RGBColor, u32),
+    /// A dashed line.
+    Dashed(RGBColor, u32),
+    /// A filled patch (colour, opacity).
+    Patch(RGBColor, f64),
+    /// A filled dot.
+    Dot(RGBColor),
+}
+
+/// Splits a figure into a strip with its title and, below it, the legend
+/// `entries` shared by all panels (wrapped onto as many rows as needed), and
+/// the rest.
+fn titled<'a>(area: &Area<'a>, title: &str, entries: &[(Key, String)]) -> DrawResult<Area<'a>> {
+    const ROW: i32 = 28;
+    let font = (FONT, 17).into_font().color(&BLACK);
+    let width = area.dim_in_pixel().0 as i32;
+    // Lay the entries out first: (x, row) of each.
+    let mut places = Vec::with_capacity(entries.len());
+    let (mut x, mut row) = (24, 0);
+    for (_, label) in entries {
+        let (w, _) = area.estimate_text_size(label, &font)?;
+        let needed = 38 + w as i32;
+        if x > 24 && x + needed > width - 16 {
+            x = 24;
+            row += 1;
+        }
+        places.push((x, row));
+        x += needed + 30;
+    }
+    let rows = if entries.is_empty() { 0 } else { row + 1 };
+    let (top, rest) = area.split_vertically(50 + ROW * rows + 6);
+    top.draw(&Text::new(
+        title.to_string(),
+        (20, 10),
+        (FONT, 26).into_font().color(&BLACK),
+    ))?;
+    for ((key, label), &(x, row)) in entries.iter().zip(&places) {
+        let y = 50 + ROW * row + ROW / 2;
+        match *key {
+            Key::Line(c, w) => top.draw(&PathElement::new(
+                vec![(x, y), (x + 30, y)],
+                line_style(c, w + 1),
+            ))?,
+            Key::Dashed(c, w) => {
+                for k in 0..3 {
+                    let a = x + 11 * k;
+                    top.draw(&PathElement::new(
+                        vec![(a, y), (a + 7, y)],
+                        line_style(c, w + 1),
+                    ))?;
+                }
+            }
+            Key::Patch(c, alpha) => top.draw(&Rectangle::new(
+                [(x, y - 8), (x + 30, y + 8)],
+                c.mix(alpha).filled(),
+            ))?,
+            Key::Dot(c) => top.draw(&Circle::new((x + 15, y), 7, c.filled()))?,
+        }
+        top.draw(&Text::new(label.clone(), (x + 38, y - 9), font.clone()))?;
+    }
+    Ok(rest)
+}
+
+/// Legend entries of the three phases that occur in `intervals`.
+fn phase_keys(intervals: &[Interval]) -> Vec<(Key, String)> {
+    (1..=3)
+        .filter(|p| intervals.iter().any(|iv| iv.phase == *p))
+        .map(|p| {
+            (
+                Key::Patch(phase_colour(p), 2.5 * PHASE_ALPHA),
+                PHASE_NAMES[p as usize - 1].to_string(),
+            )
+        })
+        .collect()
 }
 
 /// Everything a figure needs from one run.
@@ -394,6 +479,27 @@ impl<'a> RunData<'a> {
         [
             self.nose_out.map(|t| (t, PHASE_COLOURS[1])),
             self.fully_out.map(|t| (t, PHASE_COLOURS[2])),
+        ]
+        .into_iter()
+        .flatten()
+        .collect()
+    }
+
+    /// Legend entries of [`RunData::exit_lines`].
+    fn exit_keys(&self) -> Vec<(Key, String)> {
+        [
+            self.nose_out.map(|t| {
+                (
+                    Key::Dashed(PHASE_COLOURS[1], 2),
+                    format!("nose out, {t:.3} s"),
+                )
+            }),
+            self.fully_out.map(|t| {
+                (
+                    Key::Dashed(PHASE_COLOURS[2], 2),
+                    format!("fully out, {t:.3} s"),
+                )
+            }),
         ]
         .into_iter()
         .flatten()
@@ -472,24 +578,29 @@ const LABEL1: &str = "paper's observer (order 1)";
 /// Label of the order-2 run in legends.
 const LABEL2: &str = "observer order 2";
 
-/// Splits a figure area into a title strip and the rest.
-fn titled<'a>(area: &Area<'a>, title: &str) -> DrawResult<Area<'a>> {
-    let (top, rest) = area.split_vertically(48);
-    top.draw(&Text::new(
-        title.to_string(),
-        (20, 12),
-        (FONT, 26).into_font().color(&BLACK),
-    ))?;
-    Ok(rest)
+/// Legend entries of the runs drawn (`reference`: label of a dashed black
+/// reference curve, if any).
+fn run_keys(reference: Option<&str>, two: bool) -> Vec<(Key, String)> {
+    let mut keys = Vec::new();
+    if let Some(r) = reference {
+        keys.push((Key::Dashed(REFERENCE, 2), r.to_string()));
+    }
+    keys.push((Key::Line(RUN1, 2), LABEL1.to_string()));
+    if two {
+        keys.push((Key::Dashed(RUN2, 2), LABEL2.to_string()));
+    }
+    keys
+}
+
+/// Every `stride`-th index of 0..n, and n − 1, so a 3-D path has at most
+/// about [`MAX_BUCKETS`] segments.
+fn thinned(a: usize, b: usize) -> impl Iterator<Item = usize> + Clone {
+    let stride = ((b + 1 - a) / MAX_BUCKETS).max(1);
+    (a..=b).step_by(stride).chain(std::iter::once(b))
 }
 
 /// Fig (a): 3-D trajectory coloured by phase, and the x–height side view.
 fn trajectory(area: &Area<'_>, r: &RunData<'_>) -> DrawResult<()> {
-    let body = titled(
-        area,
-        "Water-exit trajectory through the three phases (paper figs 3, 5b)",
-    )?;
-    let (left, right) = body.split_horizontally(850);
     let t = r.t();
     let x = r.col("plant.eta.x")?;
     let y = r.col("plant.eta.y")?;
@@ -502,9 +613,6 @@ fn trajectory(area: &Area<'_>, r: &RunData<'_>) -> DrawResult<()> {
         .map(|z| -z)
         .collect();
     let phases = r.table.phases()?;
-    let (x0, x1) = fit_range(x.iter().chain(xd).copied(), 0.2);
-    let (h0, h1) = fit_range(h.iter().chain(&hd).copied().chain([0.0]), 0.5);
-    let (y0, y1) = fit_range(y.iter().chain(yd).copied(), 0.4);
     let index_of = |tt: Option<f64>| tt.and_then(|tt| t.iter().position(|&s| s >= tt));
     let marks: Vec<(usize, &str, RGBColor)> = [
         index_of(r.nose_out).map(|k| (k, "nose out", PHASE_COLOURS[1])),
@@ -513,6 +621,27 @@ fn trajectory(area: &Area<'_>, r: &RunData<'_>) -> DrawResult<()> {
     .into_iter()
     .flatten()
     .collect();
+    let water = RGBColor(80, 160, 230);
+    let mut keys = vec![(Key::Dashed(REFERENCE, 1), "reference".to_string())];
+    for p in 1..=3 {
+        if phases.contains(&p) {
+            let name = PHASE_NAMES[p as usize - 1];
+            keys.push((Key::Line(phase_colour(p), 3), format!("phase {p}: {name}")));
+        }
+    }
+    for &(k, name, c) in &marks {
+        keys.push((Key::Dot(c), format!("{name}, t = {:.3} s", t[k])));
+    }
+    keys.push((Key::Patch(water, 0.3), "water, h < 0".to_string()));
+    let body = titled(
+        area,
+        "Water-exit trajectory through the three phases (paper figs 3, 5b)",
+        &keys,
+    )?;
+    let (left, right) = body.split_horizontally(850);
+    let (x0, x1) = fit_range(x.iter().chain(xd).copied(), 0.2);
+    let (h0, h1) = fit_range(h.iter().chain(&hd).copied().chain([0.0]), 0.5);
+    let (y0, y1) = fit_range(y.iter().chain(yd).copied(), 0.4);
 
     // Runs of samples with one phase, each joined to the next sample so that
     // the coloured pieces connect.
@@ -528,10 +657,10 @@ fn trajectory(area: &Area<'_>, r: &RunData<'_>) -> DrawResult<()> {
         }
     }
 
-    // Left: 3-D, plotters' (X, Y, Z) = (x, height, y) so height is up.
+    // Left: 3-D, plotters' (X, Y, Z) = (x, height, y) so that height is up.
     let mut chart = ChartBuilder::on(&left)
-        .caption("3-D view (x north, y east, height up; m)", (FONT, 20))
-        .margin(20)
+        .caption("3-D view: x north, y east, height up", (FONT, 20))
+        .margin(30)
         .build_cartesian_3d(x0..x1, h0..h1, y0..y1)?;
     chart.with_projection(|mut pb| {
         pb.yaw = 0.65;
@@ -548,65 +677,54 @@ fn trajectory(area: &Area<'_>, r: &RunData<'_>) -> DrawResult<()> {
     // Calm free surface h = 0.
     chart.draw_series(std::iter::once(Polygon::new(
         vec![(x0, 0.0, y0), (x1, 0.0, y0), (x1, 0.0, y1), (x0, 0.0, y1)],
-        RGBColor(80, 160, 230).mix(0.18).filled(),
+        water.mix(0.2).filled(),
     )))?;
-    chart
-        .draw_series(DashedLineSeries::new(
-            (0..t.len()).map(|k| (xd[k], hd[k], yd[k])),
-            8,
-            6,
-            line_style(REFERENCE, 1),
-        ))?
-        .label("reference")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], line_style(REFERENCE, 1)));
-    let mut legend_done = [false; 3];
+    let reference_3d = pixel_thin(
+        chart.as_coord_spec(),
+        thinned(0, t.len() - 1).map(|k| (xd[k], hd[k], yd[k])),
+    );
+    chart.draw_series(DashedLineSeries::new(
+        reference_3d,
+        8,
+        6,
+        line_style(REFERENCE, 1),
+    ))?;
     for &(p, a, b) in &pieces {
-        let c = phase_colour(p);
-        let anno = chart.draw_series(LineSeries::new(
-            (a..=b).map(|k| (x[k], h[k], y[k])),
-            line_style(c, 3),
-        ))?;
-        let k = (p - 1) as usize;
-        if k < 3 && !legend_done[k] {
-            legend_done[k] = true;
-            anno.label(format!("phase {}: {}", p, PHASE_NAMES[k]))
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 22, y)], line_style(c, 3))
-                });
-        }
+        let piece = pixel_thin(
+            chart.as_coord_spec(),
+            thinned(a, b).map(|k| (x[k], h[k], y[k])),
+        );
+        chart.draw_series(LineSeries::new(piece, line_style(phase_colour(p), 3)))?;
     }
+    let text = (FONT, 16).into_font().color(&BLACK);
     for &(k, name, c) in &marks {
         chart.draw_series(std::iter::once(Circle::new(
             (x[k], h[k], y[k]),
             7,
             c.filled(),
         )))?;
-        chart.draw_series(std::iter::once(Text::new(
-            format!("{name}, t = {:.3} s", t[k]),
-            (x[k], h[k], y[k]),
-            (FONT, 16).into_font().color(&BLACK),
-        )))?;
+        chart.draw_series(std::iter::once(
+            EmptyElement::at((x[k], h[k], y[k]))
+                + Text::new(format!("{name}, {:.3} s", t[k]), (12, -4), text.clone()),
+        ))?;
     }
-    // Axis names at the ends of the axes.
-    let axis_font = (FONT, 17).into_font().color(&BLACK);
+    // Axis names beside the tick labels (plotters draws 3-D ticks without
+    // axis titles): x ticks run along (·, h0, y1), y ticks along
+    // (x1, h0, ·), height ticks along (x0, ·, y1) in this projection.
+    let axis = (FONT, 18).into_font().color(&BLACK);
+    let xm = 0.5 * (x0 + x1);
+    let ym = 0.5 * (y0 + y1);
     chart.draw_series([
-        Text::new("x (m)", (x1, h0, y0), axis_font.clone()),
-        Text::new("height (m)", (x0, h1, y0), axis_font.clone()),
-        Text::new("y (m)", (x0, h0, y1), axis_font.clone()),
-        Text::new("surface h = 0", (x1, 0.0, y1), axis_font.clone()),
+        EmptyElement::at((xm, h0, y1)) + Text::new("x (m)", (-10, 30), axis.clone()),
+        EmptyElement::at((x1, h0, ym)) + Text::new("y (m)", (40, 24), axis.clone()),
+        EmptyElement::at((x0, h1, y1)) + Text::new("height (m)", (-40, -34), axis.clone()),
     ])?;
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.88))
-        .border_style(RGBColor(150, 150, 150))
-        .label_font((FONT, 15))
-        .draw()?;
 
     // Right: side view x–height.
     let mut side = ChartBuilder::on(&right)
         .caption("Side view: height against x", (FONT, 20))
         .margin(20)
+        .margin_right(30)
         .x_label_area_size(48)
         .y_label_area_size(70)
         .build_cartesian_2d(x0..x1, h0..h1)?;
@@ -615,101 +733,97 @@ fn trajectory(area: &Area<'_>, r: &RunData<'_>) -> DrawResult<()> {
         .y_desc("height h = −z (m)")
         .label_style((FONT, 15))
         .axis_desc_style((FONT, 17))
-        .light_line_style(RGBColor(238, 238, 238))
+        .max_light_lines(4)
+        .light_line_style(RGBColor(240, 240, 240))
         .draw()?;
     side.draw_series(std::iter::once(Rectangle::new(
         [(x0, h0), (x1, 0.0)],
-        RGBColor(80, 160, 230).mix(0.12).filled(),
-    )))?
-    .label("water (h < 0)")
-    .legend(|(x, y)| {
-        Rectangle::new(
-            [(x, y - 6), (x + 22, y + 6)],
-            RGBColor(80, 160, 230).mix(0.3).filled(),
-        )
-    });
+        water.mix(0.13).filled(),
+    )))?;
+    let reference_side = pixel_thin(
+        side.as_coord_spec(),
+        thinned(0, t.len() - 1).map(|k| (xd[k], hd[k])),
+    );
     side.draw_series(DashedLineSeries::new(
-        xd.iter().copied().zip(hd.iter().copied()),
+        reference_side,
         8,
         6,
         line_style(REFERENCE, 1),
-    ))?
-    .label("reference")
-    .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], line_style(REFERENCE, 1)));
+    ))?;
     for &(p, a, b) in &pieces {
-        side.draw_series(LineSeries::new(
-            (a..=b).map(|k| (x[k], h[k])),
-            line_style(phase_colour(p), 3),
-        ))?;
+        let piece = pixel_thin(side.as_coord_spec(), thinned(a, b).map(|k| (x[k], h[k])));
+        side.draw_series(LineSeries::new(piece, line_style(phase_colour(p), 3)))?;
     }
-    for &(k, name, c) in &marks {
-        side.draw_series(std::iter::once(Circle::new((x[k], h[k]), 7, c.filled())))?
-            .label(format!("{name}: t = {:.3} s", t[k]))
-            .legend(move |(x, y)| Circle::new((x + 11, y), 6, c.filled()));
+    for &(k, _, c) in &marks {
+        side.draw_series(std::iter::once(Circle::new((x[k], h[k]), 7, c.filled())))?;
     }
-    side.configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.88))
-        .border_style(RGBColor(150, 150, 150))
-        .label_font((FONT, 15))
-        .draw()?;
     Ok(())
 }
 
 /// Fig (b): x, y and height against the reference, and their errors.
 fn tracking_xyh(area: &Area<'_>, r: &RunData<'_>, r2: Option<&RunData<'_>>) -> DrawResult<()> {
-    let body = titled(area, "Position tracking: x, y and height (paper fig 4)")?;
+    let mut keys = run_keys(Some("reference"), r2.is_some());
+    keys.extend(phase_keys(&r.phases));
+    keys.extend(r.exit_keys());
+    let body = titled(
+        area,
+        "Position tracking: x, y and height (paper fig 4)",
+        &keys,
+    )?;
     let rows = body.split_evenly((3, 2));
-    let h = height(r.table)?;
-    let h2 = r2.map(|r2| height(r2.table)).transpose()?;
-    let axes: [(&str, &str, f64); 3] = [("x", "x", 0.1), ("y", "y", 0.1), ("z", "height", 0.5)];
-    for (i, (axis, name, min_span)) in axes.into_iter().enumerate() {
-        let is_h = axis == "z";
-        let sign = if is_h { -1.0 } else { 1.0 };
-        let value = |rd: &RunData<'_>, own_h: &[f64]| -> Result<Vec<f64>, ReportError> {
-            if is_h {
-                Ok(own_h.to_vec())
+    // (axis, name, sign to the plotted quantity, min span)
+    let axes: [(&str, &str, f64, f64); 3] = [
+        ("x", "x", 1.0, 0.1),
+        ("y", "y", 1.0, 0.1),
+        ("z", "height", -1.0, 0.5),
+    ];
+    for (i, (axis, name, sign, min_span)) in axes.into_iter().enumerate() {
+        let series = |rd: &RunData<'_>| -> Result<(Vec<f64>, Vec<f64>), ReportError> {
+            let value = if axis == "z" {
+                height(rd.table)?
             } else {
-                Ok(rd.col(&format!("plant.eta.{axis}"))?.to_vec())
-            }
-        };
-        let reference: Vec<f64> = r
-            .col(&format!("controller.reference.{axis}"))?
-            .iter()
-            .map(|v| sign * v)
-            .collect();
-        let v1 = value(r, &h)?;
-        let mut curves = vec![
-            Curve::new(format!("reference {name}_d"), r.t(), &reference, REFERENCE).dashed(),
-            Curve::new(LABEL1, r.t(), &v1, RUN1),
-        ];
-        let err1: Vec<f64> = v1.iter().zip(&reference).map(|(a, b)| a - b).collect();
-        let mut err_curves = vec![Curve::new(LABEL1, r.t(), &err1, RUN1)];
-        if let (Some(r2), Some(h2)) = (r2, &h2) {
-            let v2 = value(r2, h2)?;
-            let ref2: Vec<f64> = r2
+                rd.col(&format!("plant.eta.{axis}"))?.to_vec()
+            };
+            let reference: Vec<f64> = rd
                 .col(&format!("controller.reference.{axis}"))?
                 .iter()
                 .map(|v| sign * v)
                 .collect();
-            let err2: Vec<f64> = v2.iter().zip(&ref2).map(|(a, b)| a - b).collect();
-            curves.push(Curve::new(LABEL2, r2.t(), &v2, RUN2).dashed());
-            err_curves.push(Curve::new(LABEL2, r2.t(), &err2, RUN2).dashed());
+            Ok((value, reference))
+        };
+        let diff = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(p, q)| p - q).collect::<Vec<_>>();
+        let (v1, ref1) = series(r)?;
+        let mut curves = vec![
+            Curve::new(r.t(), &ref1, REFERENCE).dashed(),
+            Curve::new(r.t(), &v1, RUN1),
+        ];
+        let mut errs = vec![Curve::new(r.t(), &diff(&v1, &ref1), RUN1)];
+        if let Some(r2) = r2 {
+            let (v2, ref2) = series(r2)?;
+            curves.push(Curve::new(r2.t(), &v2, RUN2).dashed());
+            errs.push(Curve::new(r2.t(), &diff(&v2, &ref2), RUN2).dashed());
         }
-        let unit_name = if is_h { "height h = −z" } else { name };
+        let y_desc = if axis == "z" {
+            "height h = −z (m)"
+        } else {
+            name
+        };
         let mut p = Panel::new(
-            format!("{name} and its reference"),
-            format!("{unit_name} (m)"),
+            format!("{name} and its reference {name}_d"),
+            if axis == "z" {
+                y_desc.to_string()
+            } else {
+                format!("{name} (m)")
+            },
             curves,
         );
         p.phases = Some(&r.phases);
         p.min_span = min_span;
-        p.legend = SeriesLabelPosition::UpperLeft;
         draw_panel(&rows[2 * i], r.time_range(), &p)?;
         let mut pe = Panel::new(
             format!("tracking error {name} − {name}_d"),
             format!("error in {name} (m)"),
-            err_curves,
+            errs,
         );
         pe.vlines = r.exit_lines();
         pe.min_span = 1e-3;
@@ -720,32 +834,35 @@ fn tracking_xyh(area: &Area<'_>, r: &RunData<'_>, r2: Option<&RunData<'_>>) -> D
 
 /// Fig (c): θ against θ_d with the phases shaded, and the error.
 fn tracking_theta(area: &Area<'_>, r: &RunData<'_>, r2: Option<&RunData<'_>>) -> DrawResult<()> {
+    let mut keys = run_keys(Some("reference θ_d"), r2.is_some());
+    keys.extend(phase_keys(&r.phases));
     let body = titled(
         area,
         "Pitch tracking through the three phases (paper fig 5a)",
+        &keys,
     )?;
     let (top, bottom) = body.split_vertically(body.dim_in_pixel().1 as i32 * 55 / 100);
     let deg = |v: &[f64]| v.iter().map(|a| a.to_degrees()).collect::<Vec<f64>>();
+    let err = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x - y).collect::<Vec<f64>>();
     let th = deg(r.col("plant.eta.theta")?);
     let thd = deg(r.col("controller.reference.theta")?);
-    let err = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x - y).collect::<Vec<f64>>();
     let mut curves = vec![
-        Curve::new("reference θ_d", r.t(), &thd, REFERENCE).dashed(),
-        Curve::new(LABEL1, r.t(), &th, RUN1),
+        Curve::new(r.t(), &thd, REFERENCE).dashed(),
+        Curve::new(r.t(), &th, RUN1),
     ];
-    let mut errs = vec![Curve::new(LABEL1, r.t(), &err(&th, &thd), RUN1)];
+    let mut errs = vec![Curve::new(r.t(), &err(&th, &thd), RUN1)];
     if let Some(r2) = r2 {
         let th2 = deg(r2.col("plant.eta.theta")?);
         let thd2 = deg(r2.col("controller.reference.theta")?);
-        errs.push(Curve::new(LABEL2, r2.t(), &err(&th2, &thd2), RUN2).dashed());
-        curves.push(Curve::new(LABEL2, r2.t(), &th2, RUN2).dashed());
+        errs.push(Curve::new(r2.t(), &err(&th2, &thd2), RUN2).dashed());
+        curves.push(Curve::new(r2.t(), &th2, RUN2).dashed());
     }
     let exit = match (r.nose_out, r.fully_out) {
-        (Some(a), Some(b)) => format!(" (nose out {a:.3} s, fully out {b:.3} s)"),
-        (Some(a), None) => format!(" (nose out {a:.3} s, never fully out)"),
-        _ => " (never leaves the water)".to_string(),
+        (Some(a), Some(b)) => format!("nose out at {a:.3} s, fully out at {b:.3} s"),
+        (Some(a), None) => format!("nose out at {a:.3} s, never fully out"),
+        _ => "never leaves the water".to_string(),
     };
-    let mut p = Panel::new(format!("pitch θ{exit}"), "pitch θ (deg)", curves);
+    let mut p = Panel::new(format!("pitch θ ({exit})"), "pitch θ (deg)", curves);
     p.phases = Some(&r.phases);
     p.min_span = 1.0;
     draw_panel(&top, r.time_range(), &p)?;
@@ -765,15 +882,10 @@ fn observer(area: &Area<'_>, c: &str, r: &RunData<'_>, r2: Option<&RunData<'_>>)
         "Z" => ("heave force Z", "N", "6"),
         _ => ("pitch moment M", "N·m", "7"),
     };
-    let body = titled(
-        area,
-        &format!("Disturbance observer, {what} (paper fig {fig})"),
-    )?;
-    let (top, bottom) = body.split_vertically(body.dim_in_pixel().1 as i32 / 2);
     let d_name = format!("plant.disturbance.{c}");
     let e_name = format!("controller.disturbanceEstimate.{c}");
-    // Error in % of max |d| of the run's own applied disturbance, and the
-    // largest |error| after the skip window.
+    // Error in % of max |d| of the run's own applied disturbance, and its
+    // largest magnitude after the skip window.
     let rel = |rd: &RunData<'_>| -> Result<(Vec<f64>, f64), ReportError> {
         let d = rd.col(&d_name)?;
         let dh = rd.col(&e_name)?;
@@ -789,49 +901,46 @@ fn observer(area: &Area<'_>, c: &str, r: &RunData<'_>, r2: Option<&RunData<'_>>)
         );
         Ok((e, late))
     };
+    let band = 100.0 * OBSERVER_BAND;
+    let skip = RGBColor(90, 90, 90);
+    let mut keys = vec![(Key::Line(REFERENCE, 3), "applied d".to_string())];
+    keys.push((Key::Line(RUN1, 2), format!("estimate, {LABEL1}")));
+    if r2.is_some() {
+        keys.push((Key::Dashed(RUN2, 2), format!("estimate, {LABEL2}")));
+    }
+    keys.extend(phase_keys(&r.phases));
+    keys.push((Key::Patch(BAND, 0.4), format!("±{band:.0} % of max |d|")));
+    keys.push((Key::Dashed(skip, 2), format!("t = {OBSERVER_SKIP_S} s")));
+    let body = titled(
+        area,
+        &format!("Disturbance observer, {what} (paper fig {fig})"),
+        &keys,
+    )?;
+    let (top, bottom) = body.split_vertically(body.dim_in_pixel().1 as i32 / 2);
     let mut curves = vec![
-        Curve::new("applied d", r.t(), r.col(&d_name)?, REFERENCE),
-        Curve::new(format!("estimate, {LABEL1}"), r.t(), r.col(&e_name)?, RUN1),
+        Curve::new(r.t(), r.col(&d_name)?, REFERENCE),
+        Curve::new(r.t(), r.col(&e_name)?, RUN1),
     ];
+    curves[0].width = 3;
     let (e1, late1) = rel(r)?;
-    let mut errs = vec![Curve::new(
-        format!("{LABEL1}: max {late1:.1} % for t ≥ {OBSERVER_SKIP_S} s"),
-        r.t(),
-        &e1,
-        RUN1,
-    )];
+    let mut errs = vec![Curve::new(r.t(), &e1, RUN1)];
+    let mut late = format!("order 1 {late1:.1} %");
     let mut late_max = late1;
     if let Some(r2) = r2 {
-        curves.push(
-            Curve::new(
-                format!("estimate, {LABEL2}"),
-                r2.t(),
-                r2.col(&e_name)?,
-                RUN2,
-            )
-            .dashed(),
-        );
+        curves.push(Curve::new(r2.t(), r2.col(&e_name)?, RUN2).dashed());
         let (e2, late2) = rel(r2)?;
         late_max = late_max.max(late2);
-        errs.push(
-            Curve::new(
-                format!("{LABEL2}: max {late2:.1} % for t ≥ {OBSERVER_SKIP_S} s"),
-                r2.t(),
-                &e2,
-                RUN2,
-            )
-            .dashed(),
-        );
+        late.push_str(&format!(", order 2 {late2:.1} %"));
+        errs.push(Curve::new(r2.t(), &e2, RUN2).dashed());
     }
-    curves[0].width = 3;
     let mut p = Panel::new(
-        format!("estimate d̂ and applied d, {what}"),
+        format!("estimate and applied disturbance, {what}"),
         format!("{c} ({unit})"),
         curves,
     );
-    p.vlines = vec![(OBSERVER_SKIP_S, RGBColor(100, 100, 100))];
+    p.phases = Some(&r.phases);
+    p.vlines = vec![(OBSERVER_SKIP_S, skip)];
     draw_panel(&top, r.time_range(), &p)?;
-    let band = 100.0 * OBSERVER_BAND;
     let lim = if late_max.is_finite() {
         (1.3 * late_max).max(2.0 * band)
     } else {
@@ -839,13 +948,13 @@ fn observer(area: &Area<'_>, c: &str, r: &RunData<'_>, r2: Option<&RunData<'_>>)
     };
     let mut pe = Panel::new(
         format!(
-            "estimation error (d̂ − d) / max|d|; dashed line t = {OBSERVER_SKIP_S} s, start transient clipped"
+            "estimation error (estimate − d) / max |d|; max for t ≥ {OBSERVER_SKIP_S} s: {late}"
         ),
         "error (% of max |d|)",
         errs,
     );
-    pe.band = Some((-band, band, format!("±{band:.0} % band")));
-    pe.vlines = vec![(OBSERVER_SKIP_S, RGBColor(100, 100, 100))];
+    pe.band = Some((-band, band));
+    pe.vlines = vec![(OBSERVER_SKIP_S, skip)];
     pe.y_range = Some((-lim, lim));
     draw_panel(&bottom, r.time_range(), &pe)?;
     Ok(())
@@ -853,7 +962,9 @@ fn observer(area: &Area<'_>, c: &str, r: &RunData<'_>, r2: Option<&RunData<'_>>)
 
 /// Fig (e): control signals τ X, Y, Z, M.
 fn control(area: &Area<'_>, r: &RunData<'_>, r2: Option<&RunData<'_>>) -> DrawResult<()> {
-    let body = titled(area, "Control signals τ (paper fig 8)")?;
+    let mut keys = run_keys(None, r2.is_some());
+    keys.extend(phase_keys(&r.phases));
+    let body = titled(area, "Control signals τ (paper fig 8)", &keys)?;
     let panels = body.split_evenly((4, 1));
     let channels = [
         ("X", "surge force", "N"),
@@ -863,13 +974,12 @@ fn control(area: &Area<'_>, r: &RunData<'_>, r2: Option<&RunData<'_>>) -> DrawRe
     ];
     for (i, (c, what, unit)) in channels.into_iter().enumerate() {
         let name = format!("controller.tau.{c}");
-        let mut curves = vec![Curve::new(LABEL1, r.t(), r.col(&name)?, RUN1)];
+        let mut curves = vec![Curve::new(r.t(), r.col(&name)?, RUN1)];
         if let Some(r2) = r2 {
-            curves.push(Curve::new(LABEL2, r2.t(), r2.col(&name)?, RUN2).dashed());
+            curves.push(Curve::new(r2.t(), r2.col(&name)?, RUN2).dashed());
         }
         let mut p = Panel::new(format!("τ {c}: {what}"), format!("τ {c} ({unit})"), curves);
-        p.phases = (i == 0).then_some(r.phases.as_slice());
-        p.vlines = r.exit_lines();
+        p.phases = Some(&r.phases);
         p.min_span = 1.0;
         draw_panel(&panels[i], r.time_range(), &p)?;
     }

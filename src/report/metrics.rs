@@ -207,9 +207,9 @@ pub fn observer_metrics(time: &[f64], d: &[f64], d_hat: &[f64]) -> ObserverMetri
         _ => None,
     };
     let band = OBSERVER_BAND * peak;
-    // `!(e < band)` also catches NaN.
+    // A NaN error counts as outside the band.
     let settle_time_s = if peak > 0.0 {
-        match err.iter().rposition(|&e| !(e < band)) {
+        match err.iter().rposition(|&e| e >= band || e.is_nan()) {
             None => Some(time[0]),
             Some(j) if j + 1 < time.len() => Some(time[j + 1]),
             Some(_) => None,

@@ -132,7 +132,7 @@ impl Table {
         if n == 0 || names[0].as_ref() != "time" {
             return Err(ReportError::Shape("the first column must be `time`".into()));
         }
-        if data.len() % n != 0 {
+        if !data.len().is_multiple_of(n) {
             return Err(ReportError::Shape(format!(
                 "{} values do not fill rows of {n} columns",
                 data.len()

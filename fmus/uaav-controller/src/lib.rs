@@ -43,11 +43,19 @@ pub struct UaavController {
 }
 
 impl Default for UaavController {
+    /// The paper's controller; the measured-state inputs start at the
+    /// default scenario's initial state (SPEC 6), so a master that does not
+    /// propagate the plant's initial outputs before the first step (fmpy's
+    /// SSP runner) still starts the default scenario consistently.
     fn default() -> Self {
+        let params = ControllerParams::default();
+        let mut measured = State::zeros();
+        measured.fixed_rows_mut::<6>(0).copy_from(&params.nominal.initial.eta);
+        measured.fixed_rows_mut::<6>(6).copy_from(&params.nominal.initial.nu);
         Self {
-            params: ControllerParams::default(),
+            params,
             controller: None,
-            measured: State::zeros(),
+            measured,
             external: ReferenceSample::default(),
             fresh: true,
             out: ControlOutput::default(),
