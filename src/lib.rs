@@ -1,12 +1,20 @@
-//! Physics (and, later, control) of the unmanned aerial-aquatic vehicle of
-//! Cao et al., "Trajectory-Following Control of an Unmanned Aerial-Aquatic
-//! Vehicle under Complex Coupling Interferences", J. Mar. Sci. Eng. 2024,
-//! 12(1), 60. Equation numbers "(eq N)" are the paper's.
+//! The unmanned aerial-aquatic vehicle of Cao et al., "Trajectory-Following
+//! Control of an Unmanned Aerial-Aquatic Vehicle under Complex Coupling
+//! Interferences", J. Mar. Sci. Eng. 2024, 12(1), 60, for FMI co-simulation.
+//! Equation numbers "(eq N)" are the paper's.
+//!
+//! - [`physics`]: the 6-DOF plant and its disturbances (the `UaavPlant` FMU);
+//! - [`control`]: backstepping and disturbance observers (`UaavController`);
+//! - [`interface`]: the variable names that wire the two (SPEC 5);
+//! - with the `cli` feature: [`master`] (co-simulation of an SSP package),
+//!   [`report`] (metrics and figures) and [`paper`] (the main job).
 
 pub mod control;
 pub mod interface;
 #[cfg(feature = "cli")]
 pub mod master;
+#[cfg(feature = "cli")]
+pub mod paper;
 pub mod physics;
 #[cfg(feature = "cli")]
 pub mod report;

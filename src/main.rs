@@ -4,6 +4,10 @@
 //! [--set COMPONENT.VARIABLE=VALUE]... --out DIR` co-simulates the FMI 2.0
 //! Co-Simulation FMUs of an SSP package (see [`uaav::master`]) and writes
 //! `DIR/results.csv` and `DIR/summary.json`.
+//!
+//! `uaav paper [--out DIR] [--scenario default|physical|mismatch]` is the main
+//! job: the paper's closed loop through the shipped SSP package, its metrics
+//! and figures (see [`uaav::paper`]).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -24,6 +28,45 @@ struct Cli {
 enum Command {
     /// Co-simulate the FMUs of an SSP 1.0 package.
     Run(RunArgs),
+    /// Reproduce the paper: build the FMUs, run the closed loop with both
+    /// observers, write results, summary.json and the figures.
+    Paper(PaperArgs),
+}
+
+/// Arguments of `uaav paper`.
+#[derive(clap::Args, Debug)]
+struct PaperArgs {
+    /// Output directory.
+    #[arg(long, default_value = "out/paper")]
+    out: PathBuf,
+    /// default (eq 30 loads), physical (wind and waves) or mismatch (nominal
+    /// mass and inertia 20% high).
+    #[arg(long, default_value = "default")]
+    scenario: uaav::paper::Scenario,
+    /// No progress bar.
+    #[arg(long, short)]
+    quiet: bool,
+}
+
+fn paper(args: PaperArgs) -> Result<(), Box<dyn std::error::Error>> {
+    let out = uaav::paper::paper(&args.out, args.scenario, !args.quiet)?;
+    let s = &out.summary;
+    let f = |v: &serde_json::Value| v.as_f64().map_or("-".to_string(), |x| format!("{x:.3}"));
+    println!("uaav paper ({} scenario) -> {}", args.scenario.name(), args.out.display());
+    println!("  nose out {} s, fully out {} s", f(&s["nose_out_s"]), f(&s["fully_out_s"]));
+    for c in ["X", "Y", "Z", "M"] {
+        let pct = |v: &serde_json::Value| v.as_f64().map_or("-".to_string(), |x| format!("{:.2} %", 100.0 * x));
+        println!(
+            "  observer {c}: relative error order 1 {}, order 2 {}",
+            pct(&s["observer"][c]["relative_error"]),
+            pct(&s["order2"]["observer"][c]["relative_error"])
+        );
+    }
+    for a in ["x", "z", "theta"] {
+        println!("  max |e_{a}| after 0.5 s: {}", f(&s["tracking"][a]["max_abs_after"]));
+    }
+    println!("  {} files, total {} s", out.files.len(), f(&s["total_wall_time_s"]));
+    Ok(())
 }
 
 /// Coupling scheme on the command line.
@@ -98,8 +141,9 @@ fn run(args: RunArgs) -> Result<(), master::MasterError> {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let outcome = match cli.command {
-        Command::Run(args) => run(args),
+    let outcome: Result<(), Box<dyn std::error::Error>> = match cli.command {
+        Command::Run(args) => run(args).map_err(Into::into),
+        Command::Paper(args) => paper(args),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,

@@ -15,30 +15,42 @@ use uaav::interface::closed_loop_connections;
 use uaav::master::package::pack_fmu;
 use uaav::master::ssp::{self, Connection, Experiment, SspFmu, SystemStructure};
 
-/// One FMU of the workspace: where its code is and how to describe it.
+/// One FMU of the workspace. Its package builds the cdylib and a
+/// `<package>-describe` binary that prints the modelDescription.xml (and,
+/// with `--doc`, documentation/index.html) generated from the FMU's one
+/// variable declaration. (fmu-build runs that binary instead of linking the
+/// FMU crates: two FMUs in one binary would clash on their fmi2* symbols,
+/// and one cargo invocation builds both with the same features.)
 struct FmuCrate {
-    /// Cargo package that builds the cdylib.
+    /// Cargo package.
     package: &'static str,
     /// modelIdentifier: the name of the shared library inside the FMU.
     model_identifier: &'static str,
-    model_description: fn() -> String,
-    documentation: fn() -> String,
 }
 
 const FMUS: &[FmuCrate] = &[
     FmuCrate {
         package: "uaav-plant",
-        model_identifier: uaav_plant::MODEL_IDENTIFIER,
-        model_description: uaav_plant::model_description_xml,
-        documentation: uaav_plant::documentation_html,
+        model_identifier: "UaavPlant",
     },
     FmuCrate {
         package: "uaav-controller",
-        model_identifier: uaav_controller::MODEL_IDENTIFIER,
-        model_description: uaav_controller::model_description_xml,
-        documentation: uaav_controller::documentation_html,
+        model_identifier: "UaavController",
     },
 ];
+
+/// Runs `<target>/release/<package>-describe [args]` and returns its output.
+fn describe(target: &Path, package: &str, args: &[&str]) -> Result<String, Box<dyn Error>> {
+    let exe = target.join("release").join(format!("{package}-describe"));
+    let out = Command::new(&exe)
+        .args(args)
+        .output()
+        .map_err(|e| format!("{}: {e}", exe.display()))?;
+    if !out.status.success() {
+        return Err(format!("{} failed ({})", exe.display(), out.status).into());
+    }
+    Ok(String::from_utf8(out.stdout)?)
+}
 
 fn main() {
     if let Err(e) = run() {
@@ -67,7 +79,7 @@ fn run() -> Result<(), Box<dyn Error>> {
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let status = Command::new(cargo)
         .current_dir(&workspace)
-        .args(["build", "--release", "--locked", "--lib"])
+        .args(["build", "--release", "--locked", "--lib", "--bins"])
         .args(&packages)
         .status()?;
     if !status.success() {
@@ -80,7 +92,7 @@ fn run() -> Result<(), Box<dyn Error>> {
     fs::create_dir_all(&md_dir)?;
     let mut archives = Vec::new();
     for fmu in FMUS {
-        let xml = (fmu.model_description)();
+        let xml = describe(&target, fmu.package, &[])?;
         write_if_changed(
             &md_dir.join(format!("{}.xml", fmu.model_identifier)),
             xml.as_bytes(),
@@ -89,7 +101,7 @@ fn run() -> Result<(), Box<dyn Error>> {
             .join("release")
             .join(format!("lib{}.so", fmu.package.replace('-', "_")));
         let binary = fs::read(&lib).map_err(|e| format!("{}: {e}", lib.display()))?;
-        let archive = pack_fmu(fmu.model_identifier, &xml, &binary, &(fmu.documentation)())?;
+        let archive = pack_fmu(fmu.model_identifier, &xml, &binary, &describe(&target, fmu.package, &["--doc"])?)?;
         let path = out_dir.join(format!("{}.fmu", fmu.model_identifier));
         write_if_changed(&path, &archive)?;
         println!("fmu-build: {} ({} bytes)", path.display(), archive.len());

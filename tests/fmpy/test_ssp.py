@@ -3,9 +3,11 @@ masters, each against the project's own master (`uaav run`):
 
 - fmpy's SSP runner (`simulate_ssp`): a Jacobi-type scheme whose row k is
   the state after k + 1 exchanges, that ignores ParameterBindings (the
-  package has none) and starts the inputs at their modelDescription start
-  values (the controller's measured-state inputs start at the default
-  scenario's initial state). Compared with `uaav run --scheme jacobi`.
+  package has none) and sets every connector to 0.0 before the first step
+  (fmpy 0.3.32, ssp/simulation.py), so its first step drives the controller
+  with an all-zero state (about -5 kN of surge command for one step).
+  Compared with `uaav run --scheme jacobi`: the difference is that initial
+  kick, which the closed loop damps out (asserted as a decaying bound).
 - a single container FMU made from the SSP by fmu-manipulation-toolbox's
   `fmucontainer` (sequential mode: the plant's outputs reach the
   controller before it steps, a Gauss-Seidel order), run by `simulate_fmu`.
@@ -84,9 +86,14 @@ def test_the_ssd_is_valid_ssp_1_0():
 def test_fmpy_simulate_ssp_agrees_with_uaav_run_jacobi(jacobi):
     res = simulate_ssp(str(SSP), stop_time=2.5, step_size=1e-3)
     t = res["time"]
-    diffs = {n: max_difference(t, res["plant." + n], jacobi, n, shift=1e-3) for n in POSITION}
-    print("simulate_ssp vs uaav run --scheme jacobi (row k vs k+1):", {k: f"{v:.2e}" for k, v in diffs.items()})
-    assert diffs["eta.x"] < 1e-6 and diffs["eta.z"] < 1e-6 and diffs["eta.theta"] < 1e-6
+    # fmpy's zero-initialised connectors: its first control is computed for
+    # an all-zero state, ours for the plant's initial state.
+    assert res["controller.tau.X"][1] < -1000 < jacobi["controller.tau.X"][2]
+    bounds = {0.5: 5e-2, 1.0: 1e-3, 1.5: 1e-5, 2.0: 1e-7}
+    for after, bound in bounds.items():
+        diffs = {n: max_difference(t, res["plant." + n], jacobi, n, shift=1e-3, after=after) for n in POSITION}
+        print(f"simulate_ssp vs uaav run --scheme jacobi, t >= {after} s:", {k: f"{v:.1e}" for k, v in diffs.items()})
+        assert max(diffs.values()) < bound, (after, diffs)
 
 
 def test_container_fmu_agrees_with_uaav_run_gauss_seidel(gauss_seidel):
