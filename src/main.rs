@@ -52,10 +52,21 @@ fn paper(args: PaperArgs) -> Result<(), Box<dyn std::error::Error>> {
     let out = uaav::paper::paper(&args.out, args.scenario, !args.quiet)?;
     let s = &out.summary;
     let f = |v: &serde_json::Value| v.as_f64().map_or("-".to_string(), |x| format!("{x:.3}"));
-    println!("uaav paper ({} scenario) -> {}", args.scenario.name(), args.out.display());
-    println!("  nose out {} s, fully out {} s", f(&s["nose_out_s"]), f(&s["fully_out_s"]));
+    println!(
+        "uaav paper ({} scenario) -> {}",
+        args.scenario.name(),
+        args.out.display()
+    );
+    println!(
+        "  nose out {} s, fully out {} s",
+        f(&s["nose_out_s"]),
+        f(&s["fully_out_s"])
+    );
     for c in ["X", "Y", "Z", "M"] {
-        let pct = |v: &serde_json::Value| v.as_f64().map_or("-".to_string(), |x| format!("{:.2} %", 100.0 * x));
+        let pct = |v: &serde_json::Value| {
+            v.as_f64()
+                .map_or("-".to_string(), |x| format!("{:.2} %", 100.0 * x))
+        };
         println!(
             "  observer {c}: relative error order 1 {}, order 2 {}",
             pct(&s["observer"][c]["relative_error"]),
@@ -63,9 +74,16 @@ fn paper(args: PaperArgs) -> Result<(), Box<dyn std::error::Error>> {
         );
     }
     for a in ["x", "z", "theta"] {
-        println!("  max |e_{a}| after 0.5 s: {}", f(&s["tracking"][a]["max_abs_after"]));
+        println!(
+            "  max |e_{a}| after 0.5 s: {}",
+            f(&s["tracking"][a]["max_abs_after"])
+        );
     }
-    println!("  {} files, total {} s", out.files.len(), f(&s["total_wall_time_s"]));
+    println!(
+        "  {} files, total {} s",
+        out.files.len(),
+        f(&s["total_wall_time_s"])
+    );
     Ok(())
 }
 

@@ -135,13 +135,24 @@ pub fn build_package() -> Result<PathBuf, PaperError> {
     }
     let target = std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
-        .map(|p| if p.is_absolute() { p } else { workspace().join(p) })
+        .map(|p| {
+            if p.is_absolute() {
+                p
+            } else {
+                workspace().join(p)
+            }
+        })
         .unwrap_or_else(|| workspace().join("target"));
     Ok(target.join("fmu").join("UaavClosedLoop.ssp"))
 }
 
 /// One closed-loop run of `ssp` with the scenario and observer order.
-fn closed_loop(ssp: &Path, scenario: Scenario, order: i32, progress: bool) -> Result<RunResult, PaperError> {
+fn closed_loop(
+    ssp: &Path,
+    scenario: Scenario,
+    order: i32,
+    progress: bool,
+) -> Result<RunResult, PaperError> {
     let mut config = RunConfig::new(ssp);
     config.scheme = Scheme::GaussSeidel;
     config.progress = progress;

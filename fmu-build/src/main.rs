@@ -101,7 +101,12 @@ fn run() -> Result<(), Box<dyn Error>> {
             .join("release")
             .join(format!("lib{}.so", fmu.package.replace('-', "_")));
         let binary = fs::read(&lib).map_err(|e| format!("{}: {e}", lib.display()))?;
-        let archive = pack_fmu(fmu.model_identifier, &xml, &binary, &describe(&target, fmu.package, &["--doc"])?)?;
+        let archive = pack_fmu(
+            fmu.model_identifier,
+            &xml,
+            &binary,
+            &describe(&target, fmu.package, &["--doc"])?,
+        )?;
         let path = out_dir.join(format!("{}.fmu", fmu.model_identifier));
         write_if_changed(&path, &archive)?;
         println!("fmu-build: {} ({} bytes)", path.display(), archive.len());

@@ -50,8 +50,12 @@ impl Default for UaavController {
     fn default() -> Self {
         let params = ControllerParams::default();
         let mut measured = State::zeros();
-        measured.fixed_rows_mut::<6>(0).copy_from(&params.nominal.initial.eta);
-        measured.fixed_rows_mut::<6>(6).copy_from(&params.nominal.initial.nu);
+        measured
+            .fixed_rows_mut::<6>(0)
+            .copy_from(&params.nominal.initial.eta);
+        measured
+            .fixed_rows_mut::<6>(6)
+            .copy_from(&params.nominal.initial.nu);
         Self {
             params,
             controller: None,
