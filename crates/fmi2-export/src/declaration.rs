@@ -78,6 +78,19 @@ impl Fnv128 {
     }
 }
 
+/// The value reference of the variable named `name` (0 for `time`), for
+/// masters and tests that address variables by name.
+pub fn value_reference<M: Model>(name: &str) -> Option<u32> {
+    if name == "time" {
+        return Some(0);
+    }
+    M::info()
+        .variables
+        .iter()
+        .position(|v| v.name == name)
+        .map(|i| i as u32 + 1)
+}
+
 /// The variable with value reference `vr` (`vr` >= 1; 0 is `time`).
 pub(crate) fn variable<M: Model>(vr: u32) -> Option<&'static Variable<M>> {
     let i = (vr as usize).checked_sub(1)?;

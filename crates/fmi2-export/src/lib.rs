@@ -41,7 +41,7 @@ pub mod snapshot;
 pub mod state;
 pub mod xml;
 
-pub use declaration::{check_declaration, guid};
+pub use declaration::{check_declaration, guid, value_reference};
 pub use doc::documentation_html;
 pub use fmi_sys::fmi2;
 pub use functions::Fmi2Functions;

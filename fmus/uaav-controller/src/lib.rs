@@ -151,20 +151,7 @@ pub fn documentation_html() -> String {
 // The declaration.
 
 /// The measured-state inputs (SPEC 5: exactly the plant's output names).
-const STATE_INPUTS: &[&str] = &[
-    "eta.x",
-    "eta.y",
-    "eta.z",
-    "eta.phi",
-    "eta.theta",
-    "eta.psi",
-    "nu.u",
-    "nu.v",
-    "nu.w",
-    "nu.p",
-    "nu.q",
-    "nu.r",
-];
+const STATE_INPUTS: &[&str] = &uaav::interface::STATE;
 
 /// Every input: the state and the external reference.
 const ALL_INPUTS: &[&str] = &[

@@ -4,32 +4,15 @@
 use fmi2_export::driver::{FmuState, Slave};
 use fmi2_export::fmi2::{fmi2Status_fmi2Error as ERROR, fmi2Status_fmi2OK as OK};
 use uaav::control::{Controller, ControllerParams, ReferenceSample};
+use uaav::interface::{STATE, TAU};
 use uaav::physics::plant::{Plant, State};
 use uaav::physics::PlantParams;
-use uaav_controller::{UaavController, FMI2_FUNCTIONS, VARIABLES};
+use uaav_controller::{UaavController, FMI2_FUNCTIONS};
 
 const H: f64 = 1e-3;
-const STATE: [&str; 12] = [
-    "eta.x",
-    "eta.y",
-    "eta.z",
-    "eta.phi",
-    "eta.theta",
-    "eta.psi",
-    "nu.u",
-    "nu.v",
-    "nu.w",
-    "nu.p",
-    "nu.q",
-    "nu.r",
-];
-const TAU: [&str; 6] = ["tau.X", "tau.Y", "tau.Z", "tau.K", "tau.M", "tau.N"];
 
 fn vr(name: &str) -> u32 {
-    VARIABLES
-        .iter()
-        .position(|v| v.name == name)
-        .map(|i| i as u32 + 1)
+    fmi2_export::value_reference::<UaavController>(name)
         .unwrap_or_else(|| panic!("no variable {name}"))
 }
 

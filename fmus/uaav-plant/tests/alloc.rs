@@ -46,11 +46,7 @@ unsafe impl GlobalAlloc for Counting {
 static GLOBAL: Counting = Counting;
 
 fn vr(name: &str) -> u32 {
-    VARIABLES
-        .iter()
-        .position(|v| v.name == name)
-        .expect("variable") as u32
-        + 1
+    fmi2_export::value_reference::<UaavPlant>(name).expect("variable")
 }
 
 #[test]

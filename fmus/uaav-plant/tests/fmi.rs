@@ -3,30 +3,13 @@
 
 use fmi2_export::driver::{FmuState, Slave};
 use fmi2_export::fmi2::{fmi2Status_fmi2Error as ERROR, fmi2Status_fmi2OK as OK};
-use uaav_plant::{UaavPlant, FMI2_FUNCTIONS, VARIABLES};
+use uaav::interface::STATE;
+use uaav_plant::{UaavPlant, FMI2_FUNCTIONS};
 
 const H: f64 = 1e-3;
-const STATE: [&str; 12] = [
-    "eta.x",
-    "eta.y",
-    "eta.z",
-    "eta.phi",
-    "eta.theta",
-    "eta.psi",
-    "nu.u",
-    "nu.v",
-    "nu.w",
-    "nu.p",
-    "nu.q",
-    "nu.r",
-];
 
 fn vr(name: &str) -> u32 {
-    VARIABLES
-        .iter()
-        .position(|v| v.name == name)
-        .map(|i| i as u32 + 1)
-        .unwrap_or_else(|| panic!("no variable {name}"))
+    fmi2_export::value_reference::<UaavPlant>(name).unwrap_or_else(|| panic!("no variable {name}"))
 }
 
 fn guid() -> String {
