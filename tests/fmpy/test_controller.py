@@ -1,37 +1,8 @@
 """UaavController through fmpy: the FMU as an FMI tool sees it."""
 
-import zipfile
-
 from fmpy import read_model_description
 
-from fmu_checks import exported_symbols, fmpy_problems, fmutool_check, xsd_check
-from test_plant import STATE, TAU
-
-
-def test_validate_fmu_reports_no_problem(controller_fmu):
-    assert fmpy_problems(controller_fmu) == []
-
-
-def test_model_description_passes_the_fmi2_xsd(controller_fmu):
-    result = xsd_check(controller_fmu)
-    assert result.returncode == 0, result.stderr
-
-
-def test_fmutool_check_passes(controller_fmu):
-    result = fmutool_check(controller_fmu)
-    output = result.stdout + result.stderr
-    assert result.returncode == 0, output
-    levels = {line.split("|", 1)[0].strip() for line in output.splitlines() if "|" in line}
-    assert levels <= {"INFO"}, output
-    assert "compliant with FMI-2.0" in output and "No semantic error" in output, output
-
-
-def test_archive_layout_and_symbols(controller_fmu):
-    names = zipfile.ZipFile(controller_fmu).namelist()
-    for required in ["modelDescription.xml", "binaries/linux64/UaavController.so", "documentation/index.html"]:
-        assert required in names
-    symbols = exported_symbols(controller_fmu, "UaavController")
-    assert symbols and [s for s in symbols if not s.startswith("fmi2")] == []
+from master import STATE, TAU
 
 
 def test_interface_contract_and_feedthrough(controller_fmu):

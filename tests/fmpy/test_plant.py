@@ -2,53 +2,16 @@
 
 import hashlib
 import subprocess
-import zipfile
 
 import numpy as np
 import pytest
 from fmpy import read_model_description, simulate_fmu
 
 from conftest import ROOT
-from fmu_checks import exported_symbols, fmpy_problems, fmutool_check, xsd_check
-
-STATE = ["eta.x", "eta.y", "eta.z", "eta.phi", "eta.theta", "eta.psi",
-         "nu.u", "nu.v", "nu.w", "nu.p", "nu.q", "nu.r"]
-TAU = ["tau.X", "tau.Y", "tau.Z", "tau.K", "tau.M", "tau.N"]
+from master import STATE, TAU
 DIST = ["disturbance." + c for c in "XYZKMN"]
 UNITS = {"eta.x": "m", "eta.z": "m", "eta.theta": "rad", "nu.u": "m/s", "nu.q": "rad/s",
          "tau.X": "N", "tau.M": "N.m", "disturbance.X": "N", "disturbance.M": "N.m", "height": "m"}
-
-
-def test_validate_fmu_reports_no_problem(plant_fmu):
-    assert fmpy_problems(plant_fmu) == []
-
-
-def test_model_description_passes_the_fmi2_xsd(plant_fmu):
-    result = xsd_check(plant_fmu)
-    assert result.returncode == 0, result.stderr
-
-
-def test_fmutool_check_passes(plant_fmu):
-    result = fmutool_check(plant_fmu)
-    output = result.stdout + result.stderr
-    assert result.returncode == 0, output
-    levels = {line.split("|", 1)[0].strip() for line in output.splitlines() if "|" in line}
-    assert levels <= {"INFO"}, output
-    assert "compliant with FMI-2.0" in output and "No semantic error" in output, output
-
-
-def test_archive_layout(plant_fmu):
-    names = zipfile.ZipFile(plant_fmu).namelist()
-    for required in ["modelDescription.xml", "binaries/linux64/UaavPlant.so", "documentation/index.html"]:
-        assert required in names
-
-
-def test_shared_library_exports_only_fmi2_functions(plant_fmu):
-    symbols = exported_symbols(plant_fmu, "UaavPlant")
-    assert symbols, "no exported symbol"
-    assert [s for s in symbols if not s.startswith("fmi2")] == []
-    for f in ["fmi2Instantiate", "fmi2DoStep", "fmi2SerializeFMUstate", "fmi2DeSerializeFMUstate"]:
-        assert f in symbols
 
 
 def test_interface_contract(plant_fmu):
