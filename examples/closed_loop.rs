@@ -9,7 +9,7 @@
 
 use std::io::Write;
 
-use uaav::control::{Controller, ControllerParams, ObserverOrder, ReferenceSample};
+use uaav::control::{Controller, ControllerParams, ObserverOrder, ReferenceSample, Sample};
 use uaav::physics::{Plant, PlantParams};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -50,7 +50,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     )?;
     for k in 0..=n {
         let t = k as f64 * h;
-        let c = ctrl.commit(t, &x, &ext)?;
+        let c = ctrl.commit(t, &x, &ext, Sample::GAUSS_SEIDEL)?;
         let ev = plant.evaluate(t, &x, &c.tau);
         let row: Vec<String> = std::iter::once(t)
             .chain(x.iter().copied())

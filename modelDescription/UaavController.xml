@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="UaavController" guid="{06db8dd6-79de-de01-94d3-5e21099b1fed}" description="Backstepping trajectory-tracking controller with nonlinear disturbance observer for an unmanned aerial-aquatic vehicle (Cao et al., J. Mar. Sci. Eng. 2024, 12(1), 60)" author="uaav-fmu" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="UaavController" guid="{91ebc66b-f197-b828-77a2-14c9cf0b6cf3}" description="Backstepping trajectory-tracking controller with nonlinear disturbance observer for an unmanned aerial-aquatic vehicle (Cao et al., J. Mar. Sci. Eng. 2024, 12(1), 60)" author="uaav-fmu" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="UaavController" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -68,6 +68,7 @@
     <Category name="logStatusError" description="Messages explaining an fmi2Error return (always sent)"/>
     <Category name="logStatusFatal" description="Messages explaining an fmi2Fatal return (always sent)"/>
     <Category name="logAll" description="Switches every category on or off"/>
+    <Category name="logExchange" description="What the observer assumes about the master&apos;s exchange: logged once when appliedTau.* is not set and the controller&apos;s own last tau is taken as the one the plant held"/>
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="2.5" stepSize="0.001"/>
   <ModelVariables>
@@ -248,274 +249,298 @@
       <Real unit="rad/s2" start="0.0"/>
     </ScalarVariable>
     <!-- index 45 -->
-    <ScalarVariable name="observer.order" valueReference="44" description="Disturbance observer: 0 off, 1 the paper&apos;s first-order NDO (eq 23-27), 2 second-order (d, d-dot) observer" causality="parameter" variability="fixed">
-      <Integer min="0" max="2" start="1"/>
+    <ScalarVariable name="appliedTau.X" valueReference="44" description="Surge force the plant held over the step that ended here (plant output appliedTau.X); unset: this controller&apos;s own last tau.X (Gauss-Seidel)" causality="input" variability="continuous">
+      <Real unit="N" start="0.0"/>
     </ScalarVariable>
     <!-- index 46 -->
-    <ScalarVariable name="observer.level" valueReference="45" description="What the observer filters: 0 the disturbance acceleration (paper), 1 the generalized force (exact lag while the mass matrix changes)" causality="parameter" variability="fixed">
-      <Integer min="0" max="1" start="1"/>
+    <ScalarVariable name="appliedTau.Y" valueReference="45" description="Sway force the plant held over the last step" causality="input" variability="continuous">
+      <Real unit="N" start="0.0"/>
     </ScalarVariable>
     <!-- index 47 -->
-    <ScalarVariable name="controller.alphaDotMode" valueReference="46" description="alpha1-dot: 0 analytic (eq 21), 1 second-order command filter with compensated tracking error (eq 28)" causality="parameter" variability="fixed">
-      <Integer min="0" max="1" start="0"/>
+    <ScalarVariable name="appliedTau.Z" valueReference="46" description="Heave force the plant held over the last step" causality="input" variability="continuous">
+      <Real unit="N" start="0.0"/>
     </ScalarVariable>
     <!-- index 48 -->
-    <ScalarVariable name="reference.mode" valueReference="47" description="Reference: 0 built-in eq 31, 1 the referenceInput.* inputs" causality="parameter" variability="fixed">
-      <Integer min="0" max="1" start="0"/>
+    <ScalarVariable name="appliedTau.K" valueReference="47" description="Roll moment the plant held over the last step (not used by the observer)" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
     <!-- index 49 -->
-    <ScalarVariable name="controller.k1" valueReference="48" description="Backstepping gain k1 of alpha1 = f1^-1(-k1 e1 + x1d-dot) (eq 17)" causality="parameter" variability="fixed">
-      <Real unit="1/s" min="0.0" start="10.0"/>
+    <ScalarVariable name="appliedTau.M" valueReference="48" description="Pitch moment the plant held over the last step" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
     <!-- index 50 -->
-    <ScalarVariable name="controller.k2" valueReference="49" description="Backstepping gain k2 of the control law (eq 21); &gt; 0.5 so that min(2k1, 2k2 - 1) &gt; 0 (eq 29)" causality="parameter" variability="fixed">
-      <Real unit="1/s" min="0.5" start="10.0"/>
+    <ScalarVariable name="appliedTau.N" valueReference="49" description="Yaw moment the plant held over the last step (not used by the observer)" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
     <!-- index 51 -->
-    <ScalarVariable name="observer.c" valueReference="50" description="Observer bandwidth c (eq 25; the paper&apos;s c = 50)" causality="parameter" variability="fixed">
-      <Real unit="1/s" min="0.0" start="50.0"/>
+    <ScalarVariable name="observer.order" valueReference="50" description="Disturbance observer: 0 off, 1 the paper&apos;s first-order NDO (eq 23-27), 2 second-order (d, d-dot) observer" causality="parameter" variability="fixed">
+      <Integer min="0" max="2" start="1"/>
     </ScalarVariable>
     <!-- index 52 -->
-    <ScalarVariable name="filter.omega" valueReference="51" description="Natural frequency of the second-order command filter (eq 28)" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="0.0" start="200.0"/>
+    <ScalarVariable name="observer.level" valueReference="51" description="What the observer filters: 0 the disturbance acceleration (paper), 1 the generalized force (exact lag while the mass matrix changes)" causality="parameter" variability="fixed">
+      <Integer min="0" max="1" start="1"/>
     </ScalarVariable>
     <!-- index 53 -->
-    <ScalarVariable name="filter.zeta" valueReference="52" description="Damping ratio of the command filter" causality="parameter" variability="fixed">
-      <Real unit="1" min="0.0" start="1.0"/>
+    <ScalarVariable name="controller.alphaDotMode" valueReference="52" description="alpha1-dot: 0 analytic (eq 21), 1 second-order command filter with compensated tracking error (eq 28)" causality="parameter" variability="fixed">
+      <Integer min="0" max="1" start="0"/>
     </ScalarVariable>
     <!-- index 54 -->
-    <ScalarVariable name="rollYaw.kpPhi" valueReference="53" description="Roll PD regulator, proportional gain (extension: the 4-DOF design assumes phi = 0)" causality="parameter" variability="fixed">
-      <Real unit="N.m/rad" min="0.0" start="100.0"/>
+    <ScalarVariable name="reference.mode" valueReference="53" description="Reference: 0 built-in eq 31, 1 the referenceInput.* inputs" causality="parameter" variability="fixed">
+      <Integer min="0" max="1" start="0"/>
     </ScalarVariable>
     <!-- index 55 -->
-    <ScalarVariable name="rollYaw.kdPhi" valueReference="54" description="Roll PD regulator, derivative gain" causality="parameter" variability="fixed">
-      <Real unit="N.m.s/rad" min="0.0" start="10.0"/>
+    <ScalarVariable name="controller.k1" valueReference="54" description="Backstepping gain k1 of alpha1 = f1^-1(-k1 e1 + x1d-dot) (eq 17)" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" start="10.0"/>
     </ScalarVariable>
     <!-- index 56 -->
-    <ScalarVariable name="rollYaw.kpPsi" valueReference="55" description="Yaw PD regulator, proportional gain (the 4-DOF design assumes psi = 0)" causality="parameter" variability="fixed">
-      <Real unit="N.m/rad" min="0.0" start="400.0"/>
+    <ScalarVariable name="controller.k2" valueReference="55" description="Backstepping gain k2 of the control law (eq 21); &gt; 0.5 so that min(2k1, 2k2 - 1) &gt; 0 (eq 29)" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.5" start="10.0"/>
     </ScalarVariable>
     <!-- index 57 -->
-    <ScalarVariable name="rollYaw.kdPsi" valueReference="56" description="Yaw PD regulator, derivative gain" causality="parameter" variability="fixed">
-      <Real unit="N.m.s/rad" min="0.0" start="100.0"/>
+    <ScalarVariable name="observer.c" valueReference="56" description="Observer bandwidth c (eq 25; the paper&apos;s c = 50)" causality="parameter" variability="fixed">
+      <Real unit="1/s" min="0.0" start="50.0"/>
     </ScalarVariable>
     <!-- index 58 -->
-    <ScalarVariable name="limits.enabled" valueReference="57" description="Clamp each tau channel to +-limits.*" causality="parameter" variability="fixed">
-      <Boolean start="false"/>
+    <ScalarVariable name="filter.omega" valueReference="57" description="Natural frequency of the second-order command filter (eq 28)" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.0" start="200.0"/>
     </ScalarVariable>
     <!-- index 59 -->
-    <ScalarVariable name="limits.X" valueReference="58" description="Limit on |tau.X| when limits are enabled" causality="parameter" variability="fixed">
-      <Real unit="N" min="0.0" start="2000.0"/>
-    </ScalarVariable>
-    <!-- index 60 -->
-    <ScalarVariable name="limits.Y" valueReference="59" description="Limit on |tau.Y|" causality="parameter" variability="fixed">
-      <Real unit="N" min="0.0" start="2000.0"/>
-    </ScalarVariable>
-    <!-- index 61 -->
-    <ScalarVariable name="limits.Z" valueReference="60" description="Limit on |tau.Z|" causality="parameter" variability="fixed">
-      <Real unit="N" min="0.0" start="2000.0"/>
-    </ScalarVariable>
-    <!-- index 62 -->
-    <ScalarVariable name="limits.K" valueReference="61" description="Limit on |tau.K|" causality="parameter" variability="fixed">
-      <Real unit="N.m" min="0.0" start="200.0"/>
-    </ScalarVariable>
-    <!-- index 63 -->
-    <ScalarVariable name="limits.M" valueReference="62" description="Limit on |tau.M|" causality="parameter" variability="fixed">
-      <Real unit="N.m" min="0.0" start="2000.0"/>
-    </ScalarVariable>
-    <!-- index 64 -->
-    <ScalarVariable name="limits.N" valueReference="63" description="Limit on |tau.N|" causality="parameter" variability="fixed">
-      <Real unit="N.m" min="0.0" start="200.0"/>
-    </ScalarVariable>
-    <!-- index 65 -->
-    <ScalarVariable name="reference.thetaD" valueReference="64" description="Desired pitch angle of the built-in reference (the paper&apos;s theta_d0)" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0.698"/>
-    </ScalarVariable>
-    <!-- index 66 -->
-    <ScalarVariable name="nominal.vehicle.mass" valueReference="65" description="Mass m (eq 4)" causality="parameter" variability="fixed">
-      <Real unit="kg" min="0.0" start="32.5"/>
-    </ScalarVariable>
-    <!-- index 67 -->
-    <ScalarVariable name="nominal.vehicle.Ix" valueReference="66" description="Moment of inertia about body x, about the body origin (eq 4)" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" min="0.0" start="0.25"/>
-    </ScalarVariable>
-    <!-- index 68 -->
-    <ScalarVariable name="nominal.vehicle.Iy" valueReference="67" description="Moment of inertia about body y (eq 4)" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" min="0.0" start="16.4"/>
-    </ScalarVariable>
-    <!-- index 69 -->
-    <ScalarVariable name="nominal.vehicle.Iz" valueReference="68" description="Moment of inertia about body z (eq 4)" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" min="0.0" start="16.5"/>
-    </ScalarVariable>
-    <!-- index 70 -->
-    <ScalarVariable name="nominal.vehicle.Ixy" valueReference="69" description="Product of inertia I_xy (enters eq 4 as -I_xy)" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 71 -->
-    <ScalarVariable name="nominal.vehicle.Ixz" valueReference="70" description="Product of inertia I_xz (enters eq 4 as -I_xz)" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 72 -->
-    <ScalarVariable name="nominal.vehicle.Iyz" valueReference="71" description="Product of inertia I_yz (enters eq 4 as -I_yz)" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 73 -->
-    <ScalarVariable name="nominal.vehicle.xG" valueReference="72" description="Centre of gravity x_G from the body origin" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 74 -->
-    <ScalarVariable name="nominal.vehicle.yG" valueReference="73" description="Centre of gravity y_G from the body origin" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 75 -->
-    <ScalarVariable name="nominal.vehicle.zG" valueReference="74" description="Centre of gravity z_G from the body origin (positive below the hull axis)" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.02"/>
-    </ScalarVariable>
-    <!-- index 76 -->
-    <ScalarVariable name="nominal.vehicle.radius" valueReference="75" description="Hull radius R" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="0.06"/>
-    </ScalarVariable>
-    <!-- index 77 -->
-    <ScalarVariable name="nominal.vehicle.lu" valueReference="76" description="l_u: body origin to the nose end of the hull" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="1.8"/>
-    </ScalarVariable>
-    <!-- index 78 -->
-    <ScalarVariable name="nominal.vehicle.ld" valueReference="77" description="l_d: body origin to the tail end of the hull" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="0.68"/>
-    </ScalarVariable>
-    <!-- index 79 -->
-    <ScalarVariable name="nominal.vehicle.wingSpan" valueReference="78" description="Wing span tip to tip, including the part inside the hull (&lt;= 2R: no wings)" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="1.2"/>
-    </ScalarVariable>
-    <!-- index 80 -->
-    <ScalarVariable name="nominal.vehicle.wingChord" valueReference="79" description="Wing chord" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="0.2"/>
-    </ScalarVariable>
-    <!-- index 81 -->
-    <ScalarVariable name="nominal.vehicle.wingThickness" valueReference="80" description="Wing thickness" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="0.02"/>
-    </ScalarVariable>
-    <!-- index 82 -->
-    <ScalarVariable name="nominal.vehicle.wingX" valueReference="81" description="Body x of the wing mid-chord line" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.1"/>
-    </ScalarVariable>
-    <!-- index 83 -->
-    <ScalarVariable name="nominal.vehicle.wingZ" valueReference="82" description="Body z of the wing mid-plane" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 84 -->
-    <ScalarVariable name="nominal.vehicle.addedMassSurge" valueReference="83" description="Surge added mass as a fraction of the displaced mass of the wetted hull" causality="parameter" variability="fixed">
-      <Real unit="1" min="0.0" start="0.04"/>
-    </ScalarVariable>
-    <!-- index 85 -->
-    <ScalarVariable name="nominal.vehicle.cdAxial" valueReference="84" description="Axial drag coefficient of the hull on its frontal area pi R^2" causality="parameter" variability="fixed">
-      <Real unit="1" min="0.0" start="0.3"/>
-    </ScalarVariable>
-    <!-- index 86 -->
-    <ScalarVariable name="nominal.vehicle.cdCrossflow" valueReference="85" description="Cross-flow drag coefficient of the hull on its diameter, per unit length" causality="parameter" variability="fixed">
-      <Real unit="1" min="0.0" start="1.1"/>
-    </ScalarVariable>
-    <!-- index 87 -->
-    <ScalarVariable name="nominal.vehicle.wingCd0" valueReference="86" description="Wing zero-lift drag coefficient C_D0" causality="parameter" variability="fixed">
-      <Real unit="1" min="0.0" start="0.02"/>
-    </ScalarVariable>
-    <!-- index 88 -->
-    <ScalarVariable name="nominal.vehicle.wingCd90" valueReference="87" description="Wing flat-plate drag at 90 deg angle of attack (C_D90 sin^2 alpha)" causality="parameter" variability="fixed">
-      <Real unit="1" min="0.0" start="1.2"/>
-    </ScalarVariable>
-    <!-- index 89 -->
-    <ScalarVariable name="nominal.vehicle.wingOswald" valueReference="88" description="Oswald efficiency e of the induced drag C_L^2/(pi e AR)" causality="parameter" variability="fixed">
-      <Real unit="1" min="0.0" max="1.0" start="0.8"/>
-    </ScalarVariable>
-    <!-- index 90 -->
-    <ScalarVariable name="nominal.vehicle.wingLiftScale" valueReference="89" description="Factor on the lift-curve slope 2 pi AR/(AR + 2); 0 switches lift off" causality="parameter" variability="fixed">
+    <ScalarVariable name="filter.zeta" valueReference="58" description="Damping ratio of the command filter" causality="parameter" variability="fixed">
       <Real unit="1" min="0.0" start="1.0"/>
     </ScalarVariable>
+    <!-- index 60 -->
+    <ScalarVariable name="rollYaw.kpPhi" valueReference="59" description="Roll PD regulator, proportional gain (extension: the 4-DOF design assumes phi = 0)" causality="parameter" variability="fixed">
+      <Real unit="N.m/rad" min="0.0" start="100.0"/>
+    </ScalarVariable>
+    <!-- index 61 -->
+    <ScalarVariable name="rollYaw.kdPhi" valueReference="60" description="Roll PD regulator, derivative gain" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" min="0.0" start="10.0"/>
+    </ScalarVariable>
+    <!-- index 62 -->
+    <ScalarVariable name="rollYaw.kpPsi" valueReference="61" description="Yaw PD regulator, proportional gain (the 4-DOF design assumes psi = 0)" causality="parameter" variability="fixed">
+      <Real unit="N.m/rad" min="0.0" start="400.0"/>
+    </ScalarVariable>
+    <!-- index 63 -->
+    <ScalarVariable name="rollYaw.kdPsi" valueReference="62" description="Yaw PD regulator, derivative gain" causality="parameter" variability="fixed">
+      <Real unit="N.m.s/rad" min="0.0" start="100.0"/>
+    </ScalarVariable>
+    <!-- index 64 -->
+    <ScalarVariable name="limits.enabled" valueReference="63" description="Clamp each tau channel to +-limits.*" causality="parameter" variability="fixed">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <!-- index 65 -->
+    <ScalarVariable name="limits.X" valueReference="64" description="Limit on |tau.X| when limits are enabled" causality="parameter" variability="fixed">
+      <Real unit="N" min="0.0" start="2000.0"/>
+    </ScalarVariable>
+    <!-- index 66 -->
+    <ScalarVariable name="limits.Y" valueReference="65" description="Limit on |tau.Y|" causality="parameter" variability="fixed">
+      <Real unit="N" min="0.0" start="2000.0"/>
+    </ScalarVariable>
+    <!-- index 67 -->
+    <ScalarVariable name="limits.Z" valueReference="66" description="Limit on |tau.Z|" causality="parameter" variability="fixed">
+      <Real unit="N" min="0.0" start="2000.0"/>
+    </ScalarVariable>
+    <!-- index 68 -->
+    <ScalarVariable name="limits.K" valueReference="67" description="Limit on |tau.K|" causality="parameter" variability="fixed">
+      <Real unit="N.m" min="0.0" start="200.0"/>
+    </ScalarVariable>
+    <!-- index 69 -->
+    <ScalarVariable name="limits.M" valueReference="68" description="Limit on |tau.M|" causality="parameter" variability="fixed">
+      <Real unit="N.m" min="0.0" start="2000.0"/>
+    </ScalarVariable>
+    <!-- index 70 -->
+    <ScalarVariable name="limits.N" valueReference="69" description="Limit on |tau.N|" causality="parameter" variability="fixed">
+      <Real unit="N.m" min="0.0" start="200.0"/>
+    </ScalarVariable>
+    <!-- index 71 -->
+    <ScalarVariable name="reference.thetaD" valueReference="70" description="Desired pitch angle of the built-in reference (the paper&apos;s theta_d0)" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0.698"/>
+    </ScalarVariable>
+    <!-- index 72 -->
+    <ScalarVariable name="nominal.vehicle.mass" valueReference="71" description="Mass m (eq 4)" causality="parameter" variability="fixed">
+      <Real unit="kg" min="0.0" start="32.5"/>
+    </ScalarVariable>
+    <!-- index 73 -->
+    <ScalarVariable name="nominal.vehicle.Ix" valueReference="72" description="Moment of inertia about body x, about the body origin (eq 4)" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="0.0" start="0.25"/>
+    </ScalarVariable>
+    <!-- index 74 -->
+    <ScalarVariable name="nominal.vehicle.Iy" valueReference="73" description="Moment of inertia about body y (eq 4)" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="0.0" start="16.4"/>
+    </ScalarVariable>
+    <!-- index 75 -->
+    <ScalarVariable name="nominal.vehicle.Iz" valueReference="74" description="Moment of inertia about body z (eq 4)" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="0.0" start="16.5"/>
+    </ScalarVariable>
+    <!-- index 76 -->
+    <ScalarVariable name="nominal.vehicle.Ixy" valueReference="75" description="Product of inertia I_xy (enters eq 4 as -I_xy)" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 77 -->
+    <ScalarVariable name="nominal.vehicle.Ixz" valueReference="76" description="Product of inertia I_xz (enters eq 4 as -I_xz)" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 78 -->
+    <ScalarVariable name="nominal.vehicle.Iyz" valueReference="77" description="Product of inertia I_yz (enters eq 4 as -I_yz)" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 79 -->
+    <ScalarVariable name="nominal.vehicle.xG" valueReference="78" description="Centre of gravity x_G from the body origin" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 80 -->
+    <ScalarVariable name="nominal.vehicle.yG" valueReference="79" description="Centre of gravity y_G from the body origin" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 81 -->
+    <ScalarVariable name="nominal.vehicle.zG" valueReference="80" description="Centre of gravity z_G from the body origin (positive below the hull axis)" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.02"/>
+    </ScalarVariable>
+    <!-- index 82 -->
+    <ScalarVariable name="nominal.vehicle.radius" valueReference="81" description="Hull radius R" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" start="0.06"/>
+    </ScalarVariable>
+    <!-- index 83 -->
+    <ScalarVariable name="nominal.vehicle.lu" valueReference="82" description="l_u: body origin to the nose end of the hull" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" start="1.8"/>
+    </ScalarVariable>
+    <!-- index 84 -->
+    <ScalarVariable name="nominal.vehicle.ld" valueReference="83" description="l_d: body origin to the tail end of the hull" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" start="0.68"/>
+    </ScalarVariable>
+    <!-- index 85 -->
+    <ScalarVariable name="nominal.vehicle.wingSpan" valueReference="84" description="Wing span tip to tip, including the part inside the hull (&lt;= 2R: no wings)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" start="1.2"/>
+    </ScalarVariable>
+    <!-- index 86 -->
+    <ScalarVariable name="nominal.vehicle.wingChord" valueReference="85" description="Wing chord" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" start="0.2"/>
+    </ScalarVariable>
+    <!-- index 87 -->
+    <ScalarVariable name="nominal.vehicle.wingThickness" valueReference="86" description="Wing thickness" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" start="0.02"/>
+    </ScalarVariable>
+    <!-- index 88 -->
+    <ScalarVariable name="nominal.vehicle.wingX" valueReference="87" description="Body x of the wing mid-chord line" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.1"/>
+    </ScalarVariable>
+    <!-- index 89 -->
+    <ScalarVariable name="nominal.vehicle.wingZ" valueReference="88" description="Body z of the wing mid-plane" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 90 -->
+    <ScalarVariable name="nominal.vehicle.addedMassSurge" valueReference="89" description="Surge added mass as a fraction of the displaced mass of the wetted hull" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" start="0.04"/>
+    </ScalarVariable>
     <!-- index 91 -->
-    <ScalarVariable name="nominal.vehicle.linearDampingWater.u" valueReference="90" description="Linear surge damping in water" causality="parameter" variability="fixed">
-      <Real unit="N.s/m" min="0.0" start="2.0"/>
+    <ScalarVariable name="nominal.vehicle.cdAxial" valueReference="90" description="Axial drag coefficient of the hull on its frontal area pi R^2" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" start="0.3"/>
     </ScalarVariable>
     <!-- index 92 -->
-    <ScalarVariable name="nominal.vehicle.linearDampingWater.v" valueReference="91" description="Linear sway damping in water" causality="parameter" variability="fixed">
-      <Real unit="N.s/m" min="0.0" start="10.0"/>
+    <ScalarVariable name="nominal.vehicle.cdCrossflow" valueReference="91" description="Cross-flow drag coefficient of the hull on its diameter, per unit length" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" start="1.1"/>
     </ScalarVariable>
     <!-- index 93 -->
-    <ScalarVariable name="nominal.vehicle.linearDampingWater.w" valueReference="92" description="Linear heave damping in water" causality="parameter" variability="fixed">
-      <Real unit="N.s/m" min="0.0" start="10.0"/>
+    <ScalarVariable name="nominal.vehicle.wingCd0" valueReference="92" description="Wing zero-lift drag coefficient C_D0" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" start="0.02"/>
     </ScalarVariable>
     <!-- index 94 -->
-    <ScalarVariable name="nominal.vehicle.linearDampingWater.p" valueReference="93" description="Linear roll damping in water" causality="parameter" variability="fixed">
-      <Real unit="N.m.s" min="0.0" start="0.5"/>
+    <ScalarVariable name="nominal.vehicle.wingCd90" valueReference="93" description="Wing flat-plate drag at 90 deg angle of attack (C_D90 sin^2 alpha)" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" start="1.2"/>
     </ScalarVariable>
     <!-- index 95 -->
-    <ScalarVariable name="nominal.vehicle.linearDampingWater.q" valueReference="94" description="Linear pitch damping in water" causality="parameter" variability="fixed">
-      <Real unit="N.m.s" min="0.0" start="2.0"/>
+    <ScalarVariable name="nominal.vehicle.wingOswald" valueReference="94" description="Oswald efficiency e of the induced drag C_L^2/(pi e AR)" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" max="1.0" start="0.8"/>
     </ScalarVariable>
     <!-- index 96 -->
-    <ScalarVariable name="nominal.vehicle.linearDampingWater.r" valueReference="95" description="Linear yaw damping in water" causality="parameter" variability="fixed">
-      <Real unit="N.m.s" min="0.0" start="2.0"/>
+    <ScalarVariable name="nominal.vehicle.wingLiftScale" valueReference="95" description="Factor on the lift-curve slope 2 pi AR/(AR + 2); 0 switches lift off" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 97 -->
-    <ScalarVariable name="nominal.vehicle.linearDampingAir.u" valueReference="96" description="Linear surge damping in air (blended with water by lambda)" causality="parameter" variability="fixed">
-      <Real unit="N.s/m" min="0.0" start="0.1"/>
+    <ScalarVariable name="nominal.vehicle.linearDampingWater.u" valueReference="96" description="Linear surge damping in water" causality="parameter" variability="fixed">
+      <Real unit="N.s/m" min="0.0" start="2.0"/>
     </ScalarVariable>
     <!-- index 98 -->
-    <ScalarVariable name="nominal.vehicle.linearDampingAir.v" valueReference="97" description="Linear sway damping in air" causality="parameter" variability="fixed">
-      <Real unit="N.s/m" min="0.0" start="0.5"/>
+    <ScalarVariable name="nominal.vehicle.linearDampingWater.v" valueReference="97" description="Linear sway damping in water" causality="parameter" variability="fixed">
+      <Real unit="N.s/m" min="0.0" start="10.0"/>
     </ScalarVariable>
     <!-- index 99 -->
-    <ScalarVariable name="nominal.vehicle.linearDampingAir.w" valueReference="98" description="Linear heave damping in air" causality="parameter" variability="fixed">
-      <Real unit="N.s/m" min="0.0" start="0.5"/>
+    <ScalarVariable name="nominal.vehicle.linearDampingWater.w" valueReference="98" description="Linear heave damping in water" causality="parameter" variability="fixed">
+      <Real unit="N.s/m" min="0.0" start="10.0"/>
     </ScalarVariable>
     <!-- index 100 -->
-    <ScalarVariable name="nominal.vehicle.linearDampingAir.p" valueReference="99" description="Linear roll damping in air" causality="parameter" variability="fixed">
-      <Real unit="N.m.s" min="0.0" start="0.05"/>
+    <ScalarVariable name="nominal.vehicle.linearDampingWater.p" valueReference="99" description="Linear roll damping in water" causality="parameter" variability="fixed">
+      <Real unit="N.m.s" min="0.0" start="0.5"/>
     </ScalarVariable>
     <!-- index 101 -->
-    <ScalarVariable name="nominal.vehicle.linearDampingAir.q" valueReference="100" description="Linear pitch damping in air" causality="parameter" variability="fixed">
-      <Real unit="N.m.s" min="0.0" start="0.2"/>
+    <ScalarVariable name="nominal.vehicle.linearDampingWater.q" valueReference="100" description="Linear pitch damping in water" causality="parameter" variability="fixed">
+      <Real unit="N.m.s" min="0.0" start="2.0"/>
     </ScalarVariable>
     <!-- index 102 -->
-    <ScalarVariable name="nominal.vehicle.linearDampingAir.r" valueReference="101" description="Linear yaw damping in air" causality="parameter" variability="fixed">
-      <Real unit="N.m.s" min="0.0" start="0.2"/>
+    <ScalarVariable name="nominal.vehicle.linearDampingWater.r" valueReference="101" description="Linear yaw damping in water" causality="parameter" variability="fixed">
+      <Real unit="N.m.s" min="0.0" start="2.0"/>
     </ScalarVariable>
     <!-- index 103 -->
-    <ScalarVariable name="nominal.environment.rhoWater" valueReference="102" description="Water density rho_w" causality="parameter" variability="fixed">
-      <Real unit="kg/m3" min="0.0" start="1025.0"/>
+    <ScalarVariable name="nominal.vehicle.linearDampingAir.u" valueReference="102" description="Linear surge damping in air (blended with water by lambda)" causality="parameter" variability="fixed">
+      <Real unit="N.s/m" min="0.0" start="0.1"/>
     </ScalarVariable>
     <!-- index 104 -->
-    <ScalarVariable name="nominal.environment.rhoAir" valueReference="103" description="Air density rho_air" causality="parameter" variability="fixed">
-      <Real unit="kg/m3" min="0.0" start="1.225"/>
+    <ScalarVariable name="nominal.vehicle.linearDampingAir.v" valueReference="103" description="Linear sway damping in air" causality="parameter" variability="fixed">
+      <Real unit="N.s/m" min="0.0" start="0.5"/>
     </ScalarVariable>
     <!-- index 105 -->
-    <ScalarVariable name="nominal.environment.gravity" valueReference="104" description="Gravitational acceleration g" causality="parameter" variability="fixed">
-      <Real unit="m/s2" min="0.0" start="9.81"/>
+    <ScalarVariable name="nominal.vehicle.linearDampingAir.w" valueReference="104" description="Linear heave damping in air" causality="parameter" variability="fixed">
+      <Real unit="N.s/m" min="0.0" start="0.5"/>
     </ScalarVariable>
     <!-- index 106 -->
-    <ScalarVariable name="nominal.numerics.hullSlices" valueReference="105" description="Axial hull slices of the immersion, added-mass and drag integrals" causality="parameter" variability="fixed">
-      <Integer min="1" max="4096" start="40"/>
+    <ScalarVariable name="nominal.vehicle.linearDampingAir.p" valueReference="105" description="Linear roll damping in air" causality="parameter" variability="fixed">
+      <Real unit="N.m.s" min="0.0" start="0.05"/>
     </ScalarVariable>
     <!-- index 107 -->
-    <ScalarVariable name="nominal.numerics.wingStrips" valueReference="106" description="Span strips per wing" causality="parameter" variability="fixed">
+    <ScalarVariable name="nominal.vehicle.linearDampingAir.q" valueReference="106" description="Linear pitch damping in air" causality="parameter" variability="fixed">
+      <Real unit="N.m.s" min="0.0" start="0.2"/>
+    </ScalarVariable>
+    <!-- index 108 -->
+    <ScalarVariable name="nominal.vehicle.linearDampingAir.r" valueReference="107" description="Linear yaw damping in air" causality="parameter" variability="fixed">
+      <Real unit="N.m.s" min="0.0" start="0.2"/>
+    </ScalarVariable>
+    <!-- index 109 -->
+    <ScalarVariable name="nominal.environment.rhoWater" valueReference="108" description="Water density rho_w" causality="parameter" variability="fixed">
+      <Real unit="kg/m3" min="0.0" start="1025.0"/>
+    </ScalarVariable>
+    <!-- index 110 -->
+    <ScalarVariable name="nominal.environment.rhoAir" valueReference="109" description="Air density rho_air" causality="parameter" variability="fixed">
+      <Real unit="kg/m3" min="0.0" start="1.225"/>
+    </ScalarVariable>
+    <!-- index 111 -->
+    <ScalarVariable name="nominal.environment.gravity" valueReference="110" description="Gravitational acceleration g" causality="parameter" variability="fixed">
+      <Real unit="m/s2" min="0.0" start="9.81"/>
+    </ScalarVariable>
+    <!-- index 112 -->
+    <ScalarVariable name="nominal.numerics.hullSlices" valueReference="111" description="Axial hull slices of the immersion, added-mass and drag integrals" causality="parameter" variability="fixed">
+      <Integer min="1" max="4096" start="40"/>
+    </ScalarVariable>
+    <!-- index 113 -->
+    <ScalarVariable name="nominal.numerics.wingStrips" valueReference="112" description="Span strips per wing" causality="parameter" variability="fixed">
       <Integer min="1" max="4096" start="6"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="2" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44"/>
-      <Unknown index="3" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44"/>
-      <Unknown index="4" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44"/>
+      <Unknown index="2" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50"/>
+      <Unknown index="3" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50"/>
+      <Unknown index="4" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50"/>
       <Unknown index="5" dependencies="21 22 23 24 25 26 27 28 29 30 31 32"/>
-      <Unknown index="6" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44"/>
+      <Unknown index="6" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44 45 46 47 48 49 50"/>
       <Unknown index="7" dependencies="21 22 23 24 25 26 27 28 29 30 31 32"/>
-      <Unknown index="8" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44"/>
-      <Unknown index="9" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44"/>
-      <Unknown index="10" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44"/>
-      <Unknown index="11" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44"/>
-      <Unknown index="12" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44"/>
-      <Unknown index="13" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44"/>
-      <Unknown index="14" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44"/>
-      <Unknown index="15" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44"/>
+      <Unknown index="8" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 45 46 47 48 49 50"/>
+      <Unknown index="9" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 45 46 47 48 49 50"/>
+      <Unknown index="10" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 45 46 47 48 49 50"/>
+      <Unknown index="11" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 45 46 47 48 49 50"/>
+      <Unknown index="12" dependencies="33 34 35 36 37 38 39 40 41 42 43 44"/>
+      <Unknown index="13" dependencies="33 34 35 36 37 38 39 40 41 42 43 44"/>
+      <Unknown index="14" dependencies="33 34 35 36 37 38 39 40 41 42 43 44"/>
+      <Unknown index="15" dependencies="33 34 35 36 37 38 39 40 41 42 43 44"/>
       <Unknown index="16" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44"/>
       <Unknown index="17" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44"/>
       <Unknown index="18" dependencies="21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 36 37 38 39 40 41 42 43 44"/>

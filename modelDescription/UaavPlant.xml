@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="UaavPlant" guid="{e7458537-ca1b-5c2c-bfc1-a0dd95d7d75a}" description="6-DOF unmanned aerial-aquatic vehicle crossing the water surface, with wind, wave and synthetic disturbance loads (Cao et al., J. Mar. Sci. Eng. 2024, 12(1), 60)" author="uaav-fmu" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="UaavPlant" guid="{0906e132-9acb-70da-77e3-0dde34bdb412}" description="6-DOF unmanned aerial-aquatic vehicle crossing the water surface, with wind, wave and synthetic disturbance loads (Cao et al., J. Mar. Sci. Eng. 2024, 12(1), 60)" author="uaav-fmu" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="UaavPlant" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -164,331 +164,355 @@
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 24 -->
-    <ScalarVariable name="tau.X" valueReference="23" description="Control surge force, body x" causality="input" variability="continuous">
+    <ScalarVariable name="appliedTau.X" valueReference="23" description="Control surge force the plant held over the step that ended here (start value before the first step)" causality="output" variability="continuous" initial="exact">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
     <!-- index 25 -->
-    <ScalarVariable name="tau.Y" valueReference="24" description="Control sway force, body y" causality="input" variability="continuous">
+    <ScalarVariable name="appliedTau.Y" valueReference="24" description="Control sway force held over the last step" causality="output" variability="continuous" initial="exact">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
     <!-- index 26 -->
-    <ScalarVariable name="tau.Z" valueReference="25" description="Control heave force, body z" causality="input" variability="continuous">
+    <ScalarVariable name="appliedTau.Z" valueReference="25" description="Control heave force held over the last step" causality="output" variability="continuous" initial="exact">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
     <!-- index 27 -->
-    <ScalarVariable name="tau.K" valueReference="26" description="Control roll moment" causality="input" variability="continuous">
+    <ScalarVariable name="appliedTau.K" valueReference="26" description="Control roll moment held over the last step" causality="output" variability="continuous" initial="exact">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
     <!-- index 28 -->
-    <ScalarVariable name="tau.M" valueReference="27" description="Control pitch moment" causality="input" variability="continuous">
+    <ScalarVariable name="appliedTau.M" valueReference="27" description="Control pitch moment held over the last step" causality="output" variability="continuous" initial="exact">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
     <!-- index 29 -->
-    <ScalarVariable name="tau.N" valueReference="28" description="Control yaw moment" causality="input" variability="continuous">
+    <ScalarVariable name="appliedTau.N" valueReference="28" description="Control yaw moment held over the last step" causality="output" variability="continuous" initial="exact">
       <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
     <!-- index 30 -->
-    <ScalarVariable name="vehicle.mass" valueReference="29" description="Mass m (eq 4)" causality="parameter" variability="fixed">
-      <Real unit="kg" min="0.0" start="32.5"/>
+    <ScalarVariable name="tau.X" valueReference="29" description="Control surge force, body x" causality="input" variability="continuous">
+      <Real unit="N" start="0.0"/>
     </ScalarVariable>
     <!-- index 31 -->
-    <ScalarVariable name="vehicle.Ix" valueReference="30" description="Moment of inertia about body x, about the body origin (eq 4)" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" min="0.0" start="0.25"/>
+    <ScalarVariable name="tau.Y" valueReference="30" description="Control sway force, body y" causality="input" variability="continuous">
+      <Real unit="N" start="0.0"/>
     </ScalarVariable>
     <!-- index 32 -->
-    <ScalarVariable name="vehicle.Iy" valueReference="31" description="Moment of inertia about body y (eq 4)" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" min="0.0" start="16.4"/>
+    <ScalarVariable name="tau.Z" valueReference="31" description="Control heave force, body z" causality="input" variability="continuous">
+      <Real unit="N" start="0.0"/>
     </ScalarVariable>
     <!-- index 33 -->
-    <ScalarVariable name="vehicle.Iz" valueReference="32" description="Moment of inertia about body z (eq 4)" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" min="0.0" start="16.5"/>
+    <ScalarVariable name="tau.K" valueReference="32" description="Control roll moment" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
     <!-- index 34 -->
-    <ScalarVariable name="vehicle.Ixy" valueReference="33" description="Product of inertia I_xy (enters eq 4 as -I_xy)" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" start="0.0"/>
+    <ScalarVariable name="tau.M" valueReference="33" description="Control pitch moment" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
     <!-- index 35 -->
-    <ScalarVariable name="vehicle.Ixz" valueReference="34" description="Product of inertia I_xz (enters eq 4 as -I_xz)" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" start="0.0"/>
+    <ScalarVariable name="tau.N" valueReference="34" description="Control yaw moment" causality="input" variability="continuous">
+      <Real unit="N.m" start="0.0"/>
     </ScalarVariable>
     <!-- index 36 -->
-    <ScalarVariable name="vehicle.Iyz" valueReference="35" description="Product of inertia I_yz (enters eq 4 as -I_yz)" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" start="0.0"/>
+    <ScalarVariable name="vehicle.mass" valueReference="35" description="Mass m (eq 4)" causality="parameter" variability="fixed">
+      <Real unit="kg" min="0.0" start="32.5"/>
     </ScalarVariable>
     <!-- index 37 -->
-    <ScalarVariable name="vehicle.xG" valueReference="36" description="Centre of gravity x_G from the body origin" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.0"/>
+    <ScalarVariable name="vehicle.Ix" valueReference="36" description="Moment of inertia about body x, about the body origin (eq 4)" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="0.0" start="0.25"/>
     </ScalarVariable>
     <!-- index 38 -->
-    <ScalarVariable name="vehicle.yG" valueReference="37" description="Centre of gravity y_G from the body origin" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.0"/>
+    <ScalarVariable name="vehicle.Iy" valueReference="37" description="Moment of inertia about body y (eq 4)" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="0.0" start="16.4"/>
     </ScalarVariable>
     <!-- index 39 -->
-    <ScalarVariable name="vehicle.zG" valueReference="38" description="Centre of gravity z_G from the body origin (positive below the hull axis)" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.02"/>
+    <ScalarVariable name="vehicle.Iz" valueReference="38" description="Moment of inertia about body z (eq 4)" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" min="0.0" start="16.5"/>
     </ScalarVariable>
     <!-- index 40 -->
-    <ScalarVariable name="vehicle.radius" valueReference="39" description="Hull radius R" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="0.06"/>
+    <ScalarVariable name="vehicle.Ixy" valueReference="39" description="Product of inertia I_xy (enters eq 4 as -I_xy)" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" start="0.0"/>
     </ScalarVariable>
     <!-- index 41 -->
-    <ScalarVariable name="vehicle.lu" valueReference="40" description="l_u: body origin to the nose end of the hull" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="1.8"/>
+    <ScalarVariable name="vehicle.Ixz" valueReference="40" description="Product of inertia I_xz (enters eq 4 as -I_xz)" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" start="0.0"/>
     </ScalarVariable>
     <!-- index 42 -->
-    <ScalarVariable name="vehicle.ld" valueReference="41" description="l_d: body origin to the tail end of the hull" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="0.68"/>
+    <ScalarVariable name="vehicle.Iyz" valueReference="41" description="Product of inertia I_yz (enters eq 4 as -I_yz)" causality="parameter" variability="fixed">
+      <Real unit="kg.m2" start="0.0"/>
     </ScalarVariable>
     <!-- index 43 -->
-    <ScalarVariable name="vehicle.wingSpan" valueReference="42" description="Wing span tip to tip, including the part inside the hull (&lt;= 2R: no wings)" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="1.2"/>
+    <ScalarVariable name="vehicle.xG" valueReference="42" description="Centre of gravity x_G from the body origin" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <!-- index 44 -->
-    <ScalarVariable name="vehicle.wingChord" valueReference="43" description="Wing chord" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="0.2"/>
+    <ScalarVariable name="vehicle.yG" valueReference="43" description="Centre of gravity y_G from the body origin" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <!-- index 45 -->
-    <ScalarVariable name="vehicle.wingThickness" valueReference="44" description="Wing thickness" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="0.02"/>
+    <ScalarVariable name="vehicle.zG" valueReference="44" description="Centre of gravity z_G from the body origin (positive below the hull axis)" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.02"/>
     </ScalarVariable>
     <!-- index 46 -->
-    <ScalarVariable name="vehicle.wingX" valueReference="45" description="Body x of the wing mid-chord line" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.1"/>
+    <ScalarVariable name="vehicle.radius" valueReference="45" description="Hull radius R" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" start="0.06"/>
     </ScalarVariable>
     <!-- index 47 -->
-    <ScalarVariable name="vehicle.wingZ" valueReference="46" description="Body z of the wing mid-plane" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.0"/>
+    <ScalarVariable name="vehicle.lu" valueReference="46" description="l_u: body origin to the nose end of the hull" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" start="1.8"/>
     </ScalarVariable>
     <!-- index 48 -->
-    <ScalarVariable name="vehicle.addedMassSurge" valueReference="47" description="Surge added mass as a fraction of the displaced mass of the wetted hull" causality="parameter" variability="fixed">
-      <Real unit="1" min="0.0" start="0.04"/>
+    <ScalarVariable name="vehicle.ld" valueReference="47" description="l_d: body origin to the tail end of the hull" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" start="0.68"/>
     </ScalarVariable>
     <!-- index 49 -->
-    <ScalarVariable name="vehicle.cdAxial" valueReference="48" description="Axial drag coefficient of the hull on its frontal area pi R^2" causality="parameter" variability="fixed">
-      <Real unit="1" min="0.0" start="0.3"/>
+    <ScalarVariable name="vehicle.wingSpan" valueReference="48" description="Wing span tip to tip, including the part inside the hull (&lt;= 2R: no wings)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" start="1.2"/>
     </ScalarVariable>
     <!-- index 50 -->
-    <ScalarVariable name="vehicle.cdCrossflow" valueReference="49" description="Cross-flow drag coefficient of the hull on its diameter, per unit length" causality="parameter" variability="fixed">
-      <Real unit="1" min="0.0" start="1.1"/>
+    <ScalarVariable name="vehicle.wingChord" valueReference="49" description="Wing chord" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" start="0.2"/>
     </ScalarVariable>
     <!-- index 51 -->
-    <ScalarVariable name="vehicle.wingCd0" valueReference="50" description="Wing zero-lift drag coefficient C_D0" causality="parameter" variability="fixed">
-      <Real unit="1" min="0.0" start="0.02"/>
+    <ScalarVariable name="vehicle.wingThickness" valueReference="50" description="Wing thickness" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" start="0.02"/>
     </ScalarVariable>
     <!-- index 52 -->
-    <ScalarVariable name="vehicle.wingCd90" valueReference="51" description="Wing flat-plate drag at 90 deg angle of attack (C_D90 sin^2 alpha)" causality="parameter" variability="fixed">
-      <Real unit="1" min="0.0" start="1.2"/>
+    <ScalarVariable name="vehicle.wingX" valueReference="51" description="Body x of the wing mid-chord line" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.1"/>
     </ScalarVariable>
     <!-- index 53 -->
-    <ScalarVariable name="vehicle.wingOswald" valueReference="52" description="Oswald efficiency e of the induced drag C_L^2/(pi e AR)" causality="parameter" variability="fixed">
-      <Real unit="1" min="0.0" max="1.0" start="0.8"/>
+    <ScalarVariable name="vehicle.wingZ" valueReference="52" description="Body z of the wing mid-plane" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <!-- index 54 -->
-    <ScalarVariable name="vehicle.wingLiftScale" valueReference="53" description="Factor on the lift-curve slope 2 pi AR/(AR + 2); 0 switches lift off" causality="parameter" variability="fixed">
-      <Real unit="1" min="0.0" start="1.0"/>
+    <ScalarVariable name="vehicle.addedMassSurge" valueReference="53" description="Surge added mass as a fraction of the displaced mass of the wetted hull" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" start="0.04"/>
     </ScalarVariable>
     <!-- index 55 -->
-    <ScalarVariable name="vehicle.linearDampingWater.u" valueReference="54" description="Linear surge damping in water" causality="parameter" variability="fixed">
-      <Real unit="N.s/m" min="0.0" start="2.0"/>
+    <ScalarVariable name="vehicle.cdAxial" valueReference="54" description="Axial drag coefficient of the hull on its frontal area pi R^2" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" start="0.3"/>
     </ScalarVariable>
     <!-- index 56 -->
-    <ScalarVariable name="vehicle.linearDampingWater.v" valueReference="55" description="Linear sway damping in water" causality="parameter" variability="fixed">
-      <Real unit="N.s/m" min="0.0" start="10.0"/>
+    <ScalarVariable name="vehicle.cdCrossflow" valueReference="55" description="Cross-flow drag coefficient of the hull on its diameter, per unit length" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" start="1.1"/>
     </ScalarVariable>
     <!-- index 57 -->
-    <ScalarVariable name="vehicle.linearDampingWater.w" valueReference="56" description="Linear heave damping in water" causality="parameter" variability="fixed">
-      <Real unit="N.s/m" min="0.0" start="10.0"/>
+    <ScalarVariable name="vehicle.wingCd0" valueReference="56" description="Wing zero-lift drag coefficient C_D0" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" start="0.02"/>
     </ScalarVariable>
     <!-- index 58 -->
-    <ScalarVariable name="vehicle.linearDampingWater.p" valueReference="57" description="Linear roll damping in water" causality="parameter" variability="fixed">
-      <Real unit="N.m.s" min="0.0" start="0.5"/>
+    <ScalarVariable name="vehicle.wingCd90" valueReference="57" description="Wing flat-plate drag at 90 deg angle of attack (C_D90 sin^2 alpha)" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" start="1.2"/>
     </ScalarVariable>
     <!-- index 59 -->
-    <ScalarVariable name="vehicle.linearDampingWater.q" valueReference="58" description="Linear pitch damping in water" causality="parameter" variability="fixed">
-      <Real unit="N.m.s" min="0.0" start="2.0"/>
+    <ScalarVariable name="vehicle.wingOswald" valueReference="58" description="Oswald efficiency e of the induced drag C_L^2/(pi e AR)" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" max="1.0" start="0.8"/>
     </ScalarVariable>
     <!-- index 60 -->
-    <ScalarVariable name="vehicle.linearDampingWater.r" valueReference="59" description="Linear yaw damping in water" causality="parameter" variability="fixed">
-      <Real unit="N.m.s" min="0.0" start="2.0"/>
+    <ScalarVariable name="vehicle.wingLiftScale" valueReference="59" description="Factor on the lift-curve slope 2 pi AR/(AR + 2); 0 switches lift off" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" start="1.0"/>
     </ScalarVariable>
     <!-- index 61 -->
-    <ScalarVariable name="vehicle.linearDampingAir.u" valueReference="60" description="Linear surge damping in air (blended with water by lambda)" causality="parameter" variability="fixed">
-      <Real unit="N.s/m" min="0.0" start="0.1"/>
+    <ScalarVariable name="vehicle.linearDampingWater.u" valueReference="60" description="Linear surge damping in water" causality="parameter" variability="fixed">
+      <Real unit="N.s/m" min="0.0" start="2.0"/>
     </ScalarVariable>
     <!-- index 62 -->
-    <ScalarVariable name="vehicle.linearDampingAir.v" valueReference="61" description="Linear sway damping in air" causality="parameter" variability="fixed">
-      <Real unit="N.s/m" min="0.0" start="0.5"/>
+    <ScalarVariable name="vehicle.linearDampingWater.v" valueReference="61" description="Linear sway damping in water" causality="parameter" variability="fixed">
+      <Real unit="N.s/m" min="0.0" start="10.0"/>
     </ScalarVariable>
     <!-- index 63 -->
-    <ScalarVariable name="vehicle.linearDampingAir.w" valueReference="62" description="Linear heave damping in air" causality="parameter" variability="fixed">
-      <Real unit="N.s/m" min="0.0" start="0.5"/>
+    <ScalarVariable name="vehicle.linearDampingWater.w" valueReference="62" description="Linear heave damping in water" causality="parameter" variability="fixed">
+      <Real unit="N.s/m" min="0.0" start="10.0"/>
     </ScalarVariable>
     <!-- index 64 -->
-    <ScalarVariable name="vehicle.linearDampingAir.p" valueReference="63" description="Linear roll damping in air" causality="parameter" variability="fixed">
-      <Real unit="N.m.s" min="0.0" start="0.05"/>
+    <ScalarVariable name="vehicle.linearDampingWater.p" valueReference="63" description="Linear roll damping in water" causality="parameter" variability="fixed">
+      <Real unit="N.m.s" min="0.0" start="0.5"/>
     </ScalarVariable>
     <!-- index 65 -->
-    <ScalarVariable name="vehicle.linearDampingAir.q" valueReference="64" description="Linear pitch damping in air" causality="parameter" variability="fixed">
-      <Real unit="N.m.s" min="0.0" start="0.2"/>
+    <ScalarVariable name="vehicle.linearDampingWater.q" valueReference="64" description="Linear pitch damping in water" causality="parameter" variability="fixed">
+      <Real unit="N.m.s" min="0.0" start="2.0"/>
     </ScalarVariable>
     <!-- index 66 -->
-    <ScalarVariable name="vehicle.linearDampingAir.r" valueReference="65" description="Linear yaw damping in air" causality="parameter" variability="fixed">
-      <Real unit="N.m.s" min="0.0" start="0.2"/>
+    <ScalarVariable name="vehicle.linearDampingWater.r" valueReference="65" description="Linear yaw damping in water" causality="parameter" variability="fixed">
+      <Real unit="N.m.s" min="0.0" start="2.0"/>
     </ScalarVariable>
     <!-- index 67 -->
-    <ScalarVariable name="environment.rhoWater" valueReference="66" description="Water density rho_w" causality="parameter" variability="fixed">
-      <Real unit="kg/m3" min="0.0" start="1025.0"/>
+    <ScalarVariable name="vehicle.linearDampingAir.u" valueReference="66" description="Linear surge damping in air (blended with water by lambda)" causality="parameter" variability="fixed">
+      <Real unit="N.s/m" min="0.0" start="0.1"/>
     </ScalarVariable>
     <!-- index 68 -->
-    <ScalarVariable name="environment.rhoAir" valueReference="67" description="Air density rho_air" causality="parameter" variability="fixed">
-      <Real unit="kg/m3" min="0.0" start="1.225"/>
+    <ScalarVariable name="vehicle.linearDampingAir.v" valueReference="67" description="Linear sway damping in air" causality="parameter" variability="fixed">
+      <Real unit="N.s/m" min="0.0" start="0.5"/>
     </ScalarVariable>
     <!-- index 69 -->
-    <ScalarVariable name="environment.gravity" valueReference="68" description="Gravitational acceleration g" causality="parameter" variability="fixed">
-      <Real unit="m/s2" min="0.0" start="9.81"/>
+    <ScalarVariable name="vehicle.linearDampingAir.w" valueReference="68" description="Linear heave damping in air" causality="parameter" variability="fixed">
+      <Real unit="N.s/m" min="0.0" start="0.5"/>
     </ScalarVariable>
     <!-- index 70 -->
-    <ScalarVariable name="numerics.hullSlices" valueReference="69" description="Axial hull slices of the immersion, added-mass and drag integrals" causality="parameter" variability="fixed">
-      <Integer min="1" max="4096" start="40"/>
+    <ScalarVariable name="vehicle.linearDampingAir.p" valueReference="69" description="Linear roll damping in air" causality="parameter" variability="fixed">
+      <Real unit="N.m.s" min="0.0" start="0.05"/>
     </ScalarVariable>
     <!-- index 71 -->
-    <ScalarVariable name="numerics.wingStrips" valueReference="70" description="Span strips per wing" causality="parameter" variability="fixed">
-      <Integer min="1" max="4096" start="6"/>
+    <ScalarVariable name="vehicle.linearDampingAir.q" valueReference="70" description="Linear pitch damping in air" causality="parameter" variability="fixed">
+      <Real unit="N.m.s" min="0.0" start="0.2"/>
     </ScalarVariable>
     <!-- index 72 -->
-    <ScalarVariable name="synthetic.enabled" valueReference="71" description="Apply the synthetic disturbance of eq 30" causality="parameter" variability="tunable">
-      <Boolean start="true"/>
+    <ScalarVariable name="vehicle.linearDampingAir.r" valueReference="71" description="Linear yaw damping in air" causality="parameter" variability="fixed">
+      <Real unit="N.m.s" min="0.0" start="0.2"/>
     </ScalarVariable>
     <!-- index 73 -->
-    <ScalarVariable name="synthetic.scale" valueReference="72" description="Overall factor on the eq 30 loads" causality="parameter" variability="tunable">
-      <Real unit="1" start="1.0"/>
+    <ScalarVariable name="environment.rhoWater" valueReference="72" description="Water density rho_w" causality="parameter" variability="fixed">
+      <Real unit="kg/m3" min="0.0" start="1025.0"/>
     </ScalarVariable>
     <!-- index 74 -->
-    <ScalarVariable name="wind.enabled" valueReference="73" description="Apply the wind load of eq 6 (on the emerged fraction)" causality="parameter" variability="tunable">
-      <Boolean start="false"/>
+    <ScalarVariable name="environment.rhoAir" valueReference="73" description="Air density rho_air" causality="parameter" variability="fixed">
+      <Real unit="kg/m3" min="0.0" start="1.225"/>
     </ScalarVariable>
     <!-- index 75 -->
-    <ScalarVariable name="wind.velocity.x" valueReference="74" description="Wind velocity v_w, north component (earth frame)" causality="parameter" variability="tunable">
-      <Real unit="m/s" start="-5.0"/>
+    <ScalarVariable name="environment.gravity" valueReference="74" description="Gravitational acceleration g" causality="parameter" variability="fixed">
+      <Real unit="m/s2" min="0.0" start="9.81"/>
     </ScalarVariable>
     <!-- index 76 -->
-    <ScalarVariable name="wind.velocity.y" valueReference="75" description="Wind velocity v_w, east component" causality="parameter" variability="tunable">
-      <Real unit="m/s" start="0.0"/>
+    <ScalarVariable name="numerics.hullSlices" valueReference="75" description="Axial hull slices of the immersion, added-mass and drag integrals" causality="parameter" variability="fixed">
+      <Integer min="1" max="4096" start="40"/>
     </ScalarVariable>
     <!-- index 77 -->
-    <ScalarVariable name="wind.velocity.z" valueReference="76" description="Wind velocity v_w, down component" causality="parameter" variability="tunable">
-      <Real unit="m/s" start="0.0"/>
+    <ScalarVariable name="numerics.wingStrips" valueReference="76" description="Span strips per wing" causality="parameter" variability="fixed">
+      <Integer min="1" max="4096" start="6"/>
     </ScalarVariable>
     <!-- index 78 -->
-    <ScalarVariable name="wind.drag.x" valueReference="77" description="Wind drag coefficient C_d,wind along body x" causality="parameter" variability="tunable">
-      <Real unit="N.s2/m2" min="0.0" start="0.02"/>
+    <ScalarVariable name="synthetic.enabled" valueReference="77" description="Apply the synthetic disturbance of eq 30" causality="parameter" variability="tunable">
+      <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 79 -->
-    <ScalarVariable name="wind.drag.y" valueReference="78" description="Wind drag coefficient along body y" causality="parameter" variability="tunable">
-      <Real unit="N.s2/m2" min="0.0" start="0.6"/>
+    <ScalarVariable name="synthetic.scale" valueReference="78" description="Overall factor on the eq 30 loads" causality="parameter" variability="tunable">
+      <Real unit="1" start="1.0"/>
     </ScalarVariable>
     <!-- index 80 -->
-    <ScalarVariable name="wind.drag.z" valueReference="79" description="Wind drag coefficient along body z" causality="parameter" variability="tunable">
-      <Real unit="N.s2/m2" min="0.0" start="0.6"/>
-    </ScalarVariable>
-    <!-- index 81 -->
-    <ScalarVariable name="wind.rWp.x" valueReference="80" description="Centre of wind pressure r_wp, body x" causality="parameter" variability="tunable">
-      <Real unit="m" start="0.5"/>
-    </ScalarVariable>
-    <!-- index 82 -->
-    <ScalarVariable name="wind.rWp.y" valueReference="81" description="Centre of wind pressure r_wp, body y" causality="parameter" variability="tunable">
-      <Real unit="m" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 83 -->
-    <ScalarVariable name="wind.rWp.z" valueReference="82" description="Centre of wind pressure r_wp, body z" causality="parameter" variability="tunable">
-      <Real unit="m" start="0.0"/>
-    </ScalarVariable>
-    <!-- index 84 -->
-    <ScalarVariable name="waves.enabled" valueReference="83" description="Apply the regular Airy wave (Froude-Krylov load of eq 10, 11; the wetted volume follows the elevation)" causality="parameter" variability="fixed">
+    <ScalarVariable name="wind.enabled" valueReference="79" description="Apply the wind load of eq 6 (on the emerged fraction)" causality="parameter" variability="tunable">
       <Boolean start="false"/>
     </ScalarVariable>
+    <!-- index 81 -->
+    <ScalarVariable name="wind.velocity.x" valueReference="80" description="Wind velocity v_w, north component (earth frame)" causality="parameter" variability="tunable">
+      <Real unit="m/s" start="-5.0"/>
+    </ScalarVariable>
+    <!-- index 82 -->
+    <ScalarVariable name="wind.velocity.y" valueReference="81" description="Wind velocity v_w, east component" causality="parameter" variability="tunable">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 83 -->
+    <ScalarVariable name="wind.velocity.z" valueReference="82" description="Wind velocity v_w, down component" causality="parameter" variability="tunable">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 84 -->
+    <ScalarVariable name="wind.drag.x" valueReference="83" description="Wind drag coefficient C_d,wind along body x" causality="parameter" variability="tunable">
+      <Real unit="N.s2/m2" min="0.0" start="0.02"/>
+    </ScalarVariable>
     <!-- index 85 -->
-    <ScalarVariable name="waves.amplitude" valueReference="84" description="Wave amplitude zeta_a (eq 7, 8)" causality="parameter" variability="fixed">
-      <Real unit="m" min="0.0" start="0.1"/>
+    <ScalarVariable name="wind.drag.y" valueReference="84" description="Wind drag coefficient along body y" causality="parameter" variability="tunable">
+      <Real unit="N.s2/m2" min="0.0" start="0.6"/>
     </ScalarVariable>
     <!-- index 86 -->
-    <ScalarVariable name="waves.omega" valueReference="85" description="Wave circular frequency omega_w; k = omega^2/g (deep water)" causality="parameter" variability="fixed">
-      <Real unit="rad/s" min="0.0" start="2.0"/>
+    <ScalarVariable name="wind.drag.z" valueReference="85" description="Wind drag coefficient along body z" causality="parameter" variability="tunable">
+      <Real unit="N.s2/m2" min="0.0" start="0.6"/>
     </ScalarVariable>
     <!-- index 87 -->
-    <ScalarVariable name="waves.heading" valueReference="86" description="Propagation direction beta, from north towards east" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0.0"/>
+    <ScalarVariable name="wind.rWp.x" valueReference="86" description="Centre of wind pressure r_wp, body x" causality="parameter" variability="tunable">
+      <Real unit="m" start="0.5"/>
     </ScalarVariable>
     <!-- index 88 -->
-    <ScalarVariable name="initial.eta.x" valueReference="87" description="Initial north position" causality="parameter" variability="fixed">
+    <ScalarVariable name="wind.rWp.y" valueReference="87" description="Centre of wind pressure r_wp, body y" causality="parameter" variability="tunable">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <!-- index 89 -->
-    <ScalarVariable name="initial.eta.y" valueReference="88" description="Initial east position" causality="parameter" variability="fixed">
+    <ScalarVariable name="wind.rWp.z" valueReference="88" description="Centre of wind pressure r_wp, body z" causality="parameter" variability="tunable">
       <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <!-- index 90 -->
-    <ScalarVariable name="initial.eta.z" valueReference="89" description="Initial down position (+2: 2 m under water)" causality="parameter" variability="fixed">
-      <Real unit="m" start="2.0"/>
+    <ScalarVariable name="waves.enabled" valueReference="89" description="Apply the regular Airy wave (Froude-Krylov load of eq 10, 11; the wetted volume follows the elevation)" causality="parameter" variability="fixed">
+      <Boolean start="false"/>
     </ScalarVariable>
     <!-- index 91 -->
-    <ScalarVariable name="initial.eta.phi" valueReference="90" description="Initial roll angle (|phi| &lt; 90 deg, where T of eq 2 is regular)" causality="parameter" variability="fixed">
-      <Real unit="rad" min="-1.5" max="1.5" start="0.0"/>
+    <ScalarVariable name="waves.amplitude" valueReference="90" description="Wave amplitude zeta_a (eq 7, 8)" causality="parameter" variability="fixed">
+      <Real unit="m" min="0.0" start="0.1"/>
     </ScalarVariable>
     <!-- index 92 -->
-    <ScalarVariable name="initial.eta.theta" valueReference="91" description="Initial pitch angle" causality="parameter" variability="fixed">
-      <Real unit="rad" start="0.698"/>
+    <ScalarVariable name="waves.omega" valueReference="91" description="Wave circular frequency omega_w; k = omega^2/g (deep water)" causality="parameter" variability="fixed">
+      <Real unit="rad/s" min="0.0" start="2.0"/>
     </ScalarVariable>
     <!-- index 93 -->
-    <ScalarVariable name="initial.eta.psi" valueReference="92" description="Initial yaw angle" causality="parameter" variability="fixed">
+    <ScalarVariable name="waves.heading" valueReference="92" description="Propagation direction beta, from north towards east" causality="parameter" variability="fixed">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
     <!-- index 94 -->
-    <ScalarVariable name="initial.nu.u" valueReference="93" description="Initial surge velocity" causality="parameter" variability="fixed">
-      <Real unit="m/s" start="0.169"/>
+    <ScalarVariable name="initial.eta.x" valueReference="93" description="Initial north position" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <!-- index 95 -->
-    <ScalarVariable name="initial.nu.v" valueReference="94" description="Initial sway velocity" causality="parameter" variability="fixed">
-      <Real unit="m/s" start="0.0"/>
+    <ScalarVariable name="initial.eta.y" valueReference="94" description="Initial east position" causality="parameter" variability="fixed">
+      <Real unit="m" start="0.0"/>
     </ScalarVariable>
     <!-- index 96 -->
-    <ScalarVariable name="initial.nu.w" valueReference="95" description="Initial heave velocity" causality="parameter" variability="fixed">
-      <Real unit="m/s" start="0.1333"/>
+    <ScalarVariable name="initial.eta.z" valueReference="95" description="Initial down position (+2: 2 m under water)" causality="parameter" variability="fixed">
+      <Real unit="m" start="2.0"/>
     </ScalarVariable>
     <!-- index 97 -->
-    <ScalarVariable name="initial.nu.p" valueReference="96" description="Initial roll rate" causality="parameter" variability="fixed">
-      <Real unit="rad/s" start="0.0"/>
+    <ScalarVariable name="initial.eta.phi" valueReference="96" description="Initial roll angle (|phi| &lt; 90 deg, where T of eq 2 is regular)" causality="parameter" variability="fixed">
+      <Real unit="rad" min="-1.5" max="1.5" start="0.0"/>
     </ScalarVariable>
     <!-- index 98 -->
-    <ScalarVariable name="initial.nu.q" valueReference="97" description="Initial pitch rate" causality="parameter" variability="fixed">
-      <Real unit="rad/s" start="0.0"/>
+    <ScalarVariable name="initial.eta.theta" valueReference="97" description="Initial pitch angle" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0.698"/>
     </ScalarVariable>
     <!-- index 99 -->
-    <ScalarVariable name="initial.nu.r" valueReference="98" description="Initial yaw rate" causality="parameter" variability="fixed">
-      <Real unit="rad/s" start="0.0"/>
+    <ScalarVariable name="initial.eta.psi" valueReference="98" description="Initial yaw angle" causality="parameter" variability="fixed">
+      <Real unit="rad" start="0.0"/>
     </ScalarVariable>
     <!-- index 100 -->
-    <ScalarVariable name="numerics.panelAxial" valueReference="99" description="Froude-Krylov panel mesh: panels along the hull" causality="parameter" variability="fixed">
-      <Integer min="1" max="4096" start="32"/>
+    <ScalarVariable name="initial.nu.u" valueReference="99" description="Initial surge velocity" causality="parameter" variability="fixed">
+      <Real unit="m/s" start="0.169"/>
     </ScalarVariable>
     <!-- index 101 -->
-    <ScalarVariable name="numerics.panelAround" valueReference="100" description="Froude-Krylov panel mesh: panels around the hull" causality="parameter" variability="fixed">
-      <Integer min="3" max="4096" start="16"/>
+    <ScalarVariable name="initial.nu.v" valueReference="100" description="Initial sway velocity" causality="parameter" variability="fixed">
+      <Real unit="m/s" start="0.0"/>
     </ScalarVariable>
     <!-- index 102 -->
-    <ScalarVariable name="numerics.panelSpan" valueReference="101" description="Froude-Krylov panel mesh: panels along each wing&apos;s span" causality="parameter" variability="fixed">
-      <Integer min="1" max="4096" start="8"/>
+    <ScalarVariable name="initial.nu.w" valueReference="101" description="Initial heave velocity" causality="parameter" variability="fixed">
+      <Real unit="m/s" start="0.1333"/>
     </ScalarVariable>
     <!-- index 103 -->
-    <ScalarVariable name="numerics.rtol" valueReference="102" description="Relative tolerance of the Dormand-Prince 5(4) integrator" causality="parameter" variability="fixed">
-      <Real unit="1" min="0.0" start="1e-6"/>
+    <ScalarVariable name="initial.nu.p" valueReference="102" description="Initial roll rate" causality="parameter" variability="fixed">
+      <Real unit="rad/s" start="0.0"/>
     </ScalarVariable>
     <!-- index 104 -->
-    <ScalarVariable name="numerics.atol" valueReference="103" description="Absolute tolerance of the integrator, in state units" causality="parameter" variability="fixed">
-      <Real unit="1" min="0.0" start="1e-8"/>
+    <ScalarVariable name="initial.nu.q" valueReference="103" description="Initial pitch rate" causality="parameter" variability="fixed">
+      <Real unit="rad/s" start="0.0"/>
     </ScalarVariable>
     <!-- index 105 -->
-    <ScalarVariable name="numerics.maxStep" valueReference="104" description="Largest internal integration step" causality="parameter" variability="fixed">
+    <ScalarVariable name="initial.nu.r" valueReference="104" description="Initial yaw rate" causality="parameter" variability="fixed">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 106 -->
+    <ScalarVariable name="numerics.panelAxial" valueReference="105" description="Froude-Krylov panel mesh: panels along the hull" causality="parameter" variability="fixed">
+      <Integer min="1" max="4096" start="32"/>
+    </ScalarVariable>
+    <!-- index 107 -->
+    <ScalarVariable name="numerics.panelAround" valueReference="106" description="Froude-Krylov panel mesh: panels around the hull" causality="parameter" variability="fixed">
+      <Integer min="3" max="4096" start="16"/>
+    </ScalarVariable>
+    <!-- index 108 -->
+    <ScalarVariable name="numerics.panelSpan" valueReference="107" description="Froude-Krylov panel mesh: panels along each wing&apos;s span" causality="parameter" variability="fixed">
+      <Integer min="1" max="4096" start="8"/>
+    </ScalarVariable>
+    <!-- index 109 -->
+    <ScalarVariable name="numerics.rtol" valueReference="108" description="Relative tolerance of the Dormand-Prince 5(4) integrator" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" start="1e-6"/>
+    </ScalarVariable>
+    <!-- index 110 -->
+    <ScalarVariable name="numerics.atol" valueReference="109" description="Absolute tolerance of the integrator, in state units" causality="parameter" variability="fixed">
+      <Real unit="1" min="0.0" start="1e-8"/>
+    </ScalarVariable>
+    <!-- index 111 -->
+    <ScalarVariable name="numerics.maxStep" valueReference="110" description="Largest internal integration step" causality="parameter" variability="fixed">
       <Real unit="s" min="0.0" start="0.005"/>
     </ScalarVariable>
   </ModelVariables>
@@ -516,6 +540,12 @@
       <Unknown index="21" dependencies=""/>
       <Unknown index="22" dependencies=""/>
       <Unknown index="23" dependencies=""/>
+      <Unknown index="24" dependencies=""/>
+      <Unknown index="25" dependencies=""/>
+      <Unknown index="26" dependencies=""/>
+      <Unknown index="27" dependencies=""/>
+      <Unknown index="28" dependencies=""/>
+      <Unknown index="29" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="2"/>

@@ -20,15 +20,31 @@ pub const STATE: [&str; 12] = [
 /// Controller outputs = plant inputs: τ = [X Y Z K M N].
 pub const TAU: [&str; 6] = ["tau.X", "tau.Y", "tau.Z", "tau.K", "tau.M", "tau.N"];
 
+/// Plant outputs = controller inputs: the τ the plant held over the step
+/// that ended at the communication point, [X Y Z K M N]. The controller's
+/// observer needs it to know which τ acted over the step it measures: its
+/// own latest output under Gauss–Seidel exchange, the one before under
+/// parallel (Jacobi) exchange, a saturated or filtered one for a plant
+/// with actuator dynamics.
+pub const APPLIED_TAU: [&str; 6] = [
+    "appliedTau.X",
+    "appliedTau.Y",
+    "appliedTau.Z",
+    "appliedTau.K",
+    "appliedTau.M",
+    "appliedTau.N",
+];
+
 /// `(from component, from variable, to component, to variable)` of every
-/// connection of the closed loop: the plant's state into the controller of
-/// the same names, the controller's τ into the plant.
+/// connection of the closed loop: the plant's state and applied τ into the
+/// controller inputs of the same names, the controller's τ into the plant.
 pub fn closed_loop_connections(
     plant: &'static str,
     controller: &'static str,
 ) -> impl Iterator<Item = (&'static str, &'static str, &'static str, &'static str)> {
     STATE
         .iter()
+        .chain(APPLIED_TAU.iter())
         .map(move |v| (plant, *v, controller, *v))
         .chain(TAU.iter().map(move |v| (controller, *v, plant, *v)))
 }

@@ -6,17 +6,23 @@
 //! observer (`observer.level` = 1, force; warm-started from its first
 //! measurement) unless a test sets another level.
 //!
-//! The loop is the one an FMI Gauss–Seidel master runs: at t_k the controller
-//! commits the sample x(t_k) and returns τ_k, which the plant holds over
-//! [t_k, t_k + h]. The Jacobi variant feeds the plant τ_{k−1} instead.
+//! The loops are the ones an FMI master runs with the two FMUs, called
+//! directly. Gauss–Seidel: at t_k the controller gets x(t_k) and the τ the
+//! plant held over the last step, commits the sample and returns τ_k, which
+//! the plant holds over [t_k, t_k + h]. Jacobi: at t_k the master reads τ
+//! first, i.e. the controller's output at t_k for the inputs it holds from
+//! t_{k−1} (`Sample::Held`), gives it to the plant, then sets x(t_k) and the
+//! plant's applied τ into the controller, which commits.
 //!
 //! Run with `cargo test --release --test closed_loop_default -- --nocapture
 //! --test-threads 1` to see the measured tables.
-use nalgebra::Vector6;
+use nalgebra::{Vector4, Vector6};
 use std::f64::consts::PI;
+use uaav::control::backstepping::tracking_error;
 use uaav::control::observer::EstimateLevel;
 use uaav::control::{
     AlphaDotMode, ControlOutput, Controller, ControllerParams, ObserverOrder, ReferenceSample,
+    Sample,
 };
 use uaav::physics::{Plant, PlantParams, State};
 
@@ -25,14 +31,32 @@ const T_END: f64 = 2.5;
 
 #[derive(Clone, Copy, PartialEq, Debug)]
 enum Scheme {
+    /// Sequential exchange.
     GaussSeidel,
+    /// Parallel exchange.
     Jacobi,
 }
+
+/// The plant side of a loop: the actuator map from the τ the plant is given
+/// to the τ it applies, and whether the master passes the applied τ on to
+/// the controller (`appliedTau.*` connected).
+struct Actuators {
+    apply: fn(&Vector6<f64>) -> Vector6<f64>,
+    told: bool,
+}
+
+/// Ideal actuators, `appliedTau.*` connected.
+const IDEAL: Actuators = Actuators {
+    apply: |tau| *tau,
+    told: true,
+};
 
 /// One closed-loop run, sampled at the communication points.
 struct Run {
     t: Vec<f64>,
     x: Vec<State>,
+    /// The controller's outputs as the master reads them at t_k (after the
+    /// inputs are set for Gauss–Seidel, before for Jacobi).
     out: Vec<ControlOutput>,
     /// Disturbance the plant applied at t_k (its `disturbance` output), [X Y Z K M N].
     dist: Vec<Vector6<f64>>,
@@ -40,7 +64,11 @@ struct Run {
     lambda: Vec<f64>,
 }
 
-fn simulate_with(pp: PlantParams, mut ctrl: Controller, scheme: Scheme) -> Run {
+fn simulate_with(pp: PlantParams, ctrl: Controller, scheme: Scheme) -> Run {
+    simulate_loop(pp, ctrl, scheme, &IDEAL)
+}
+
+fn simulate_loop(pp: PlantParams, mut ctrl: Controller, scheme: Scheme, act: &Actuators) -> Run {
     let plant = Plant::new(pp).unwrap();
     let mut x = plant.initial_state();
     let n = (T_END / H).round() as usize;
@@ -52,32 +80,39 @@ fn simulate_with(pp: PlantParams, mut ctrl: Controller, scheme: Scheme) -> Run {
         dist: vec![],
         lambda: vec![],
     };
-    let mut tau_prev = Vector6::zeros();
+    // The plant's appliedTau output: zero before the first step.
+    let mut applied = Vector6::zeros();
     for k in 0..=n {
         let t = k as f64 * H;
-        let out = ctrl.commit(t, &x, &ext).unwrap();
-        let ev = plant.evaluate(t, &x, &out.tau);
+        let measured = Sample::Measured {
+            applied: act.told.then_some(applied),
+        };
+        // What the master reads at t_k and gives the plant.
+        let read = match scheme {
+            Scheme::GaussSeidel => ctrl.commit(t, &x, &ext, measured).unwrap(),
+            Scheme::Jacobi => {
+                let held = match ctrl.committed() {
+                    // Inputs of t_{k-1}: the state held in the controller.
+                    Some(_) => ctrl.output(t, &run.x[k - 1], &ext, Sample::Held),
+                    // t_0: the initial exchange already gave it x(t_0).
+                    None => ctrl.output(t, &x, &ext, measured),
+                };
+                ctrl.commit(t, &x, &ext, measured).unwrap();
+                held
+            }
+        };
+        let tau = (act.apply)(&read.tau);
+        let ev = plant.evaluate(t, &x, &tau);
         run.t.push(t);
         run.x.push(x);
-        run.out.push(out);
+        run.out.push(read);
         run.dist.push(ev.disturbance);
         run.lambda.push(ev.immersion);
         if k == n {
             break;
         }
-        let tau = match scheme {
-            Scheme::GaussSeidel => out.tau,
-            // Jacobi: the plant still holds the control read at the previous point.
-            Scheme::Jacobi => {
-                if k == 0 {
-                    out.tau
-                } else {
-                    tau_prev
-                }
-            }
-        };
-        tau_prev = out.tau;
         plant.integrate(t, H, &mut x, &tau).unwrap();
+        applied = tau;
     }
     run
 }
@@ -93,7 +128,10 @@ fn params(order: ObserverOrder, mode: AlphaDotMode) -> ControllerParams {
     cp
 }
 
-/// Max and RMS of |e_i| over t ≥ t0 for the four components of e₁.
+/// Max and RMS of |e_i| over t ≥ t0 for the four components of
+/// e₁ = x₁(t_k) − x₁d(t_k), from the plant state and the controller's
+/// `reference` at the same communication point (under Jacobi the
+/// controller's own `error` output is read before the new state is set).
 fn error_stats(r: &Run, t0: f64) -> ([f64; 4], [f64; 4]) {
     let mut max = [0.0f64; 4];
     let mut sq = [0.0f64; 4];
@@ -103,9 +141,11 @@ fn error_stats(r: &Run, t0: f64) -> ([f64; 4], [f64; 4]) {
             continue;
         }
         n += 1;
+        let x = &r.x[k];
+        let e = tracking_error(&Vector4::new(x[0], x[1], x[2], x[4]), &o.reference);
         for i in 0..4 {
-            max[i] = max[i].max(o.error[i].abs());
-            sq[i] += o.error[i] * o.error[i];
+            max[i] = max[i].max(e[i].abs());
+            sq[i] += e[i] * e[i];
         }
     }
     let rms = sq.map(|s| (s / n as f64).sqrt());
@@ -508,6 +548,18 @@ fn observer_estimate_stays_near_zero_without_disturbance() {
 }
 
 fn observer_table_level(level: EstimateLevel) -> [[ObserverFigures; 4]; 2] {
+    observer_table(level, Scheme::GaussSeidel)
+}
+
+fn observer_table(level: EstimateLevel, scheme: Scheme) -> [[ObserverFigures; 4]; 2] {
+    observer_table_with(level, scheme, &IDEAL)
+}
+
+fn observer_table_with(
+    level: EstimateLevel,
+    scheme: Scheme,
+    act: &Actuators,
+) -> [[ObserverFigures; 4]; 2] {
     let c = ControllerParams::default().observer.c;
     let mut table = [[None; 4]; 2];
     for (j, order) in [ObserverOrder::First, ObserverOrder::Second]
@@ -516,7 +568,12 @@ fn observer_table_level(level: EstimateLevel) -> [[ObserverFigures; 4]; 2] {
     {
         let mut cp = params(order, AlphaDotMode::Analytic);
         cp.observer.level = level;
-        let r = simulate(PlantParams::default(), cp, Scheme::GaussSeidel);
+        let r = simulate_loop(
+            PlantParams::default(),
+            Controller::new(cp).unwrap(),
+            scheme,
+            act,
+        );
         for (i, ch) in CHANNELS.iter().enumerate() {
             table[j][i] = Some(observer_figures(&r, ch, order, c));
         }
@@ -660,5 +717,94 @@ fn mismatched_nominal_model_still_tracks() {
             order.code(), max[0], max[1], max[2], max[3], rms[0], rms[1], rms[2], rms[3]
         );
         assert!(max[0] < 0.05 && max[2] < 0.05 && max[3] < 0.02, "{max:?}");
+    }
+}
+
+/// Relative observer errors after 0.05 s, [order][X Y Z M], as a master
+/// records them (`scheme`), at the default force level.
+fn relative_errors(scheme: Scheme, act: &Actuators) -> [[f64; 4]; 2] {
+    observer_table_with(EstimateLevel::Force, scheme, act).map(|row| row.map(|f| f.rel_after_50ms))
+}
+
+fn print_relative_errors(label: &str, e: &[[f64; 4]; 2]) {
+    for (j, row) in e.iter().enumerate() {
+        println!(
+            "{label}, order {}: relative observer error after 0.05 s X {:.2}%, Y {:.2}%, Z {:.1}%, M {:.2}%",
+            j + 1,
+            100.0 * row[0],
+            100.0 * row[1],
+            100.0 * row[2],
+            100.0 * row[3]
+        );
+    }
+}
+
+/// Parallel (Jacobi) exchange with the plant's applied τ passed on: the
+/// observer measures the disturbance over each step with the τ the plant
+/// really held (the one read before the set), so both orders keep their
+/// accuracy: order 1 within the first-order lag bound (X ≤ 15%, Y ≤ 17%,
+/// M ≤ 10%), order 2 below 3% on X, Y and M. (The estimate a Jacobi master
+/// records at t_k is the one of the inputs of t_{k−1}: one more step of lag
+/// than under Gauss–Seidel.)
+#[test]
+fn jacobi_with_applied_tau_keeps_the_observer_accurate() {
+    let e = relative_errors(Scheme::Jacobi, &IDEAL);
+    print_relative_errors("Jacobi + appliedTau", &e);
+    for (i, bound) in [(0, 0.15), (1, 0.17), (3, 0.10)] {
+        assert!(e[0][i] <= bound, "order 1, channel {i}: {}", e[0][i]);
+        assert!(e[1][i] <= 0.03, "order 2, channel {i}: {}", e[1][i]);
+    }
+}
+
+/// Heave actuator saturated at ±400 N (the unsaturated command peaks at
+/// 1280 N in the air phase).
+fn saturate_heave(tau: &Vector6<f64>) -> Vector6<f64> {
+    let mut t = *tau;
+    t[2] = t[2].clamp(-400.0, 400.0);
+    t
+}
+
+/// A plant whose actuators saturate (a third-party plant with limits the
+/// controller does not know): with `appliedTau.*` connected the observer
+/// measures the disturbance with the τ that really acted and stays as
+/// accurate on X and M as with ideal actuators (within 1.5 percentage
+/// points); without it, it takes its own unsaturated τ and reports the
+/// missing heave force as a disturbance of hundreds of newtons (Z error
+/// above 100 times the largest eq 30 load). Both exchange orders.
+#[test]
+fn applied_tau_keeps_the_observer_right_when_the_plant_saturates() {
+    for scheme in [Scheme::GaussSeidel, Scheme::Jacobi] {
+        let told = Actuators {
+            apply: saturate_heave,
+            told: true,
+        };
+        let untold = Actuators {
+            apply: saturate_heave,
+            told: false,
+        };
+        let ideal = relative_errors(scheme, &IDEAL);
+        let with = relative_errors(scheme, &told);
+        let without = relative_errors(scheme, &untold);
+        print_relative_errors(&format!("{scheme:?}, |Z| <= 400 N, appliedTau"), &with);
+        print_relative_errors(
+            &format!("{scheme:?}, |Z| <= 400 N, no appliedTau"),
+            &without,
+        );
+        for order in 0..2 {
+            for i in [0, 3] {
+                assert!(
+                    (with[order][i] - ideal[order][i]).abs() < 0.015,
+                    "{scheme:?} order {}: channel {i} {} vs ideal {}",
+                    order + 1,
+                    with[order][i],
+                    ideal[order][i]
+                );
+            }
+            assert!(
+                without[order][2] > 100.0,
+                "{scheme:?}: Z {}",
+                without[order][2]
+            );
+        }
     }
 }

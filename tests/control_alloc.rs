@@ -1,6 +1,8 @@
 //! The per-step path of the controller (output and commit) does not allocate.
 //! Counted on this thread by allocation-counter's global allocator.
-use uaav::control::{AlphaDotMode, Controller, ControllerParams, ObserverOrder, ReferenceSample};
+use uaav::control::{
+    AlphaDotMode, Controller, ControllerParams, ObserverOrder, ReferenceSample, Sample,
+};
 use uaav::physics::{Plant, PlantParams};
 
 #[test]
@@ -21,8 +23,12 @@ fn controller_step_does_not_allocate() {
             let t = k as f64 * 1e-3;
             let mut o = None;
             in_controller += allocation_counter::measure(|| {
-                let _ = ctrl.output(t, &x, &ext);
-                o = Some(ctrl.commit(t, &x, &ext).unwrap());
+                let _ = ctrl.output(t, &x, &ext, Sample::Held);
+                let applied = Sample::Measured {
+                    applied: ctrl.committed().map(|c| c.output.tau),
+                };
+                let _ = ctrl.output(t, &x, &ext, applied);
+                o = Some(ctrl.commit(t, &x, &ext, applied).unwrap());
             })
             .count_total;
             let o = o.expect("committed");

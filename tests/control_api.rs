@@ -4,9 +4,12 @@
 use nalgebra::Vector6;
 use serde::{de::DeserializeOwned, Serialize};
 use uaav::control::{
-    Controller, ControllerParams, ObserverOrder, Reference, ReferenceMode, ReferenceSample,
+    Controller, ControllerParams, ObserverOrder, Reference, ReferenceMode, ReferenceSample, Sample,
 };
 use uaav::physics::{Plant, PlantParams, State};
+
+/// A new measurement under the Gauss–Seidel assumption.
+const GS: Sample = Sample::GAUSS_SEIDEL;
 
 fn default_state() -> State {
     Plant::new(PlantParams::default()).unwrap().initial_state()
@@ -27,17 +30,17 @@ fn output_is_pure_and_commit_advances_once() {
     let mut x = plant.initial_state();
     let mut t = 0.0;
     for k in 0..50 {
-        let a = ctrl.output(t, &x, &ext);
-        let b = ctrl.output(t, &x, &ext);
+        let a = ctrl.output(t, &x, &ext, GS);
+        let b = ctrl.output(t, &x, &ext, GS);
         assert_eq!(a, b, "output() changed the controller at step {k}");
         // A perturbed input, as after another fmi2SetReal, then the real one again.
         let mut xp = x;
         xp[8] += 0.3;
-        let _ = ctrl.output(t, &xp, &ext);
-        let c = ctrl.commit(t, &x, &ext).unwrap();
+        let _ = ctrl.output(t, &xp, &ext, GS);
+        let c = ctrl.commit(t, &x, &ext, GS).unwrap();
         assert_eq!(a, c, "commit() returned another output than output()");
         // After the commit, recomputing at the committed time gives the same output.
-        assert_eq!(ctrl.output(t, &x, &ext), c);
+        assert_eq!(ctrl.output(t, &x, &ext, GS), c);
         step(&plant, t, &mut x, &c.tau);
         t = (k + 1) as f64 * 1e-3;
     }
@@ -48,13 +51,13 @@ fn commit_refuses_time_reversal_and_non_finite_inputs() {
     let mut ctrl = Controller::new(ControllerParams::default()).unwrap();
     let ext = ReferenceSample::default();
     let x = default_state();
-    ctrl.commit(0.1, &x, &ext).unwrap();
+    ctrl.commit(0.1, &x, &ext, GS).unwrap();
     let before = ctrl.committed().copied();
-    assert!(ctrl.commit(0.05, &x, &ext).is_err());
+    assert!(ctrl.commit(0.05, &x, &ext, GS).is_err());
     let mut bad = x;
     bad[4] = f64::NAN;
-    assert!(ctrl.commit(0.2, &bad, &ext).is_err());
-    assert!(ctrl.commit(f64::INFINITY, &x, &ext).is_err());
+    assert!(ctrl.commit(0.2, &bad, &ext, GS).is_err());
+    assert!(ctrl.commit(f64::INFINITY, &x, &ext, GS).is_err());
     assert_eq!(
         ctrl.committed().copied(),
         before,
@@ -78,15 +81,15 @@ fn clone_continues_identically() {
     let mut x = plant.initial_state();
     for k in 0..30 {
         let t = k as f64 * 1e-3;
-        let o = a.commit(t, &x, &ext).unwrap();
+        let o = a.commit(t, &x, &ext, GS).unwrap();
         step(&plant, t, &mut x, &o.tau);
     }
     let mut b = a.clone();
     let mut xb = x;
     for k in 30..60 {
         let t = k as f64 * 1e-3;
-        let oa = a.commit(t, &x, &ext).unwrap();
-        let ob = b.commit(t, &xb, &ext).unwrap();
+        let oa = a.commit(t, &x, &ext, GS).unwrap();
+        let ob = b.commit(t, &xb, &ext, GS).unwrap();
         assert_eq!(oa, ob);
         step(&plant, t, &mut x, &oa.tau);
         step(&plant, t, &mut xb, &ob.tau);
@@ -149,8 +152,10 @@ fn external_reference_equal_to_eq31_gives_the_same_control() {
     for k in 0..40 {
         let t = k as f64 * 1e-3;
         let ext = Reference::eq31(t, 0.698);
-        let a = builtin.commit(t, &x, &ReferenceSample::default()).unwrap();
-        let b = external.commit(t, &x, &ext).unwrap();
+        let a = builtin
+            .commit(t, &x, &ReferenceSample::default(), GS)
+            .unwrap();
+        let b = external.commit(t, &x, &ext, GS).unwrap();
         assert_eq!(a, b);
         step(&plant, t, &mut x, &a.tau);
     }
@@ -165,7 +170,7 @@ fn output_limits_clamp_every_channel() {
     let mut x = default_state();
     x[3] = 0.3; // roll, so that K is large
     x[5] = -0.3;
-    let o = ctrl.output(0.0, &x, &ReferenceSample::default());
+    let o = ctrl.output(0.0, &x, &ReferenceSample::default(), GS);
     for i in 0..6 {
         assert!(
             o.tau[i].abs() <= cp.limits.max[i] + 1e-12,

@@ -1,26 +1,27 @@
 //! The sampled controller: reference, backstepping, observer, command filter
 //! and the roll/yaw regulator put together (SPEC section 4).
 //!
-//! Sampling contract (what an FMU wrapper or a master does):
+//! Sampling contract (what an FMU wrapper or a master does; docs/controller.md
+//! section 4 derives it for both orders of exchange):
 //! - [`Controller::output`] computes τ and the other outputs algebraically
-//!   from the state measured at `t` (direct feedthrough) and from the state
-//!   committed at the previous sample. It does not change the controller, so
-//!   calling it again with the same inputs gives the same τ.
+//!   at time `t` from the inputs given and from the state committed at the
+//!   previous sample. It does not change the controller, so calling it again
+//!   with the same inputs gives the same τ.
 //! - [`Controller::commit`] accepts the sample at `t`: it computes the same
-//!   output and stores it as the control held over the next step, with the
-//!   observer and command-filter states it implies. Call it once per
-//!   communication point (in an FMU: at the start of `fmi2DoStep`).
+//!   output and stores it, with the observer and command-filter states it
+//!   implies. Call it once per communication point (in an FMU: at the start
+//!   of `fmi2DoStep`).
+//! - The [`Sample`] argument says what the inputs are. [`Sample::Measured`]:
+//!   a new measurement of the plant at `t`; the observer folds in the
+//!   velocity increment since the committed sample, minus the acceleration
+//!   that the τ the plant really held over that step explains (`applied`,
+//!   the plant's `appliedTau.*`; `None` assumes the controller's own
+//!   committed τ, which is what the plant holds under Gauss–Seidel
+//!   exchange). [`Sample::Held`]: the committed sample's state, held (the
+//!   outputs at t_k + h after a step, before the master sets new inputs);
+//!   nothing is measured, the reference and the filters move on to `t`.
 //!
-//! The new measurement enters the observer inside `output` (the velocity
-//! increment since the committed sample, with the held τ of that step), so τ
-//! at t_k already uses d̂ from the measurement at t_k. The command filter and
-//! ξ are propagated from the committed sample to `t` with the committed α₁
-//! held. Nothing allocates.
-//!
-//! A Jacobi master reads the outputs before it sets the new inputs: a wrapper
-//! should then return [`Controller::committed`]'s output (the control of the
-//! last committed sample) instead of calling `output` at the new time with
-//! the stale inputs, which would measure a zero velocity increment.
+//! Nothing allocates.
 use nalgebra::{Matrix4, Vector4, Vector6};
 use serde::{Deserialize, Serialize};
 
@@ -28,7 +29,7 @@ use super::backstepping::{
     alpha1_dot, control_law, lyapunov, tracking_error, virtual_control, wrap_angle,
 };
 use super::filter::{CommandFilterParams, CommandFilterState};
-use super::model::NominalDynamics;
+use super::model::{f1, Nominal4, NominalDynamics};
 use super::nominal::NominalModel;
 use super::observer::{measure, EstimateLevel, ObserverOrder, ObserverParams, ObserverState};
 use super::reference::{Reference, ReferenceParams, ReferenceSample};
@@ -311,28 +312,83 @@ impl std::fmt::Display for ControlError {
 
 impl std::error::Error for ControlError {}
 
+/// What the inputs given at a sample are (module doc, docs/controller.md
+/// section 4).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Sample {
+    /// A new measurement of the plant state at `t`. `applied` is the τ
+    /// = [X Y Z K M N] that the plant held over the step that ended at `t`
+    /// (its `appliedTau.*` outputs); `None` takes the controller's own
+    /// committed τ, which the plant holds under Gauss–Seidel exchange
+    /// ([`Sample::GAUSS_SEIDEL`]).
+    Measured {
+        /// τ held by the plant over the step that ended at `t`, if known.
+        applied: Option<Vector6<f64>>,
+    },
+    /// No new measurement: the state given is the committed sample's, held.
+    /// The outputs are evaluated at `t` (reference, command filter and the
+    /// order-2 observer's extrapolation move on) without folding anything
+    /// into the observer.
+    Held,
+}
+
+impl Sample {
+    /// A new measurement with the Gauss–Seidel assumption: the plant held
+    /// the controller's own committed τ over the last step.
+    pub const GAUSS_SEIDEL: Sample = Sample::Measured { applied: None };
+}
+
 /// The controller's memory between samples: everything the next sample's
-/// observer measurement and command-filter propagation need.
+/// observer measurement, state prediction and command-filter propagation
+/// need.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Committed {
     /// Time of the committed sample, s.
     pub t: f64,
-    /// x₂ measured at `t`.
+    /// Whether the sample was a new measurement ([`Sample::Measured`]).
+    /// Only then is it the start of the next observer measurement; after a
+    /// [`Sample::Held`] commit the next measured sample has no step to
+    /// measure over and only starts a new one.
+    pub measured: bool,
+    /// x₁ = [x y z θ] the control law used: measured, or predicted for a
+    /// held sample.
+    pub x1: Vector4<f64>,
+    /// x₂ = [u v w q], likewise.
     pub x2: Vector4<f64>,
-    /// θ measured at `t` (f₁ of the ξ propagation).
-    pub theta: f64,
-    /// Known acceleration a = f₂ + B u at `t`, with the u held from `t` on.
-    pub a_start: Vector4<f64>,
-    /// M₄ at `t` (force-level observer).
+    /// f₂ at (x₁, x₂) (eq 14).
+    pub f2: Vector4<f64>,
+    /// B = M₄⁻¹ at x₁.
+    pub b: Matrix4<f64>,
+    /// M₄ at x₁ (force-level observer).
     pub m4: Matrix4<f64>,
+    /// d̂_a, the disturbance acceleration estimate the law used.
+    pub d_a_hat: Vector4<f64>,
     /// α₁ at `t` (held over the next step by the command filter).
     pub alpha1: Vector4<f64>,
     /// Observer state after the measurement at `t`.
     pub observer: ObserverState,
     /// Command filter and ξ at `t`.
     pub filter: CommandFilterState,
-    /// The output at `t` (its τ is the control held over the next step).
+    /// The output at `t` (its τ is the control the controller holds over
+    /// the next step, and the Gauss–Seidel assumption of [`Sample`]).
     pub output: ControlOutput,
+}
+
+impl Committed {
+    /// The state predicted at `t` from this sample (docs/controller.md
+    /// section 4, "Held outputs"): over Δ = t − t_c with the τ held and the
+    /// estimated disturbance, x̂₂ = x₂ + Δ(f₂ + B u + d̂_a) and
+    /// x̂₁ = x₁ + Δ f₁(θ̄) ½(x₂ + x̂₂), θ̄ = θ + ¼Δ(q + q̂) the mid-step pitch.
+    /// Local error O(Δ²) in x₂, O(Δ³) in x₁.
+    pub fn predict(&self, t: f64) -> (Vector4<f64>, Vector4<f64>) {
+        let dt = t - self.t;
+        let u = tau4(&self.output.tau);
+        let x2 = self.x2 + (self.f2 + self.b * u + self.d_a_hat) * dt;
+        let mean = (self.x2 + x2) * 0.5;
+        let theta_mid = self.x1[3] + 0.5 * dt * mean[3];
+        let x1 = self.x1 + f1(theta_mid) * mean * dt;
+        (x1, x2)
+    }
 }
 
 /// The backstepping trajectory-tracking controller with disturbance observer
@@ -357,6 +413,11 @@ impl Controller<NominalModel> {
         let model = NominalModel::new(&params.nominal)?;
         Ok(Self::assemble(params, model))
     }
+}
+
+/// [X Y Z M] of τ = [X Y Z K M N]: the channels of the 4-DOF model.
+fn tau4(tau: &Vector6<f64>) -> Vector4<f64> {
+    Vector4::new(tau[0], tau[1], tau[2], tau[4])
 }
 
 impl<N: NominalDynamics> Controller<N> {
@@ -389,7 +450,7 @@ impl<N: NominalDynamics> Controller<N> {
     }
 
     /// The last committed sample, if any (its `output.tau` is the control
-    /// being held).
+    /// the controller computed for it).
     pub fn committed(&self) -> Option<&Committed> {
         self.committed.as_ref()
     }
@@ -409,33 +470,45 @@ impl<N: NominalDynamics> Controller<N> {
         self.coupling_sign = -self.coupling_sign;
     }
 
-    /// The control and the other outputs for the state `measured` (12-vector
-    /// [x y z φ θ ψ u v w p q r]) at time `t`, with the external reference
-    /// `external` (ignored with the built-in reference). Pure: see the module
-    /// doc. A `t` at or before the committed sample uses the committed
+    /// The control and the other outputs at time `t` for the state
+    /// `measured` (12-vector [x y z φ θ ψ u v w p q r]), the external
+    /// reference `external` (ignored with the built-in reference) and what
+    /// `sample` says of them. Pure: see the module doc. A `t` at or before
+    /// the committed sample measures nothing and uses the committed
     /// observer and filter states as they are.
-    pub fn output(&self, t: f64, measured: &State, external: &ReferenceSample) -> ControlOutput {
-        self.evaluate(t, measured, external).output
+    pub fn output(
+        &self,
+        t: f64,
+        measured: &State,
+        external: &ReferenceSample,
+        sample: Sample,
+    ) -> ControlOutput {
+        self.evaluate(t, measured, external, sample).output
     }
 
-    /// Accept the sample at `t` (module doc) and return its output, whose τ
-    /// is to be held until the next sample. Refuses a time before the
-    /// committed sample and non-finite inputs, leaving the controller as it
-    /// was. A second commit at the same `t` replaces the output but does not
-    /// measure again.
+    /// Accept the sample at `t` (module doc) and return its output. Refuses
+    /// a time before the committed sample and non-finite inputs (state,
+    /// reference, applied τ), leaving the controller as it was. A second
+    /// commit at the same `t` replaces the output but does not measure
+    /// again.
     pub fn commit(
         &mut self,
         t: f64,
         measured: &State,
         external: &ReferenceSample,
+        sample: Sample,
     ) -> Result<ControlOutput, ControlError> {
+        let applied = match &sample {
+            Sample::Measured { applied: Some(a) } => a.as_slice(),
+            _ => &[],
+        };
         if !t.is_finite()
-            || measured.iter().any(|v| !v.is_finite())
-            || external
-                .x1d
+            || measured
                 .iter()
+                .chain(external.x1d.iter())
                 .chain(external.dx1d.iter())
                 .chain(external.ddx1d.iter())
+                .chain(applied)
                 .any(|v| !v.is_finite())
         {
             return Err(ControlError::NotFinite);
@@ -445,17 +518,56 @@ impl<N: NominalDynamics> Controller<N> {
                 return Err(ControlError::TimeBeforeCommitted { t, committed: c.t });
             }
         }
-        let c = self.evaluate(t, measured, external);
+        let c = self.evaluate(t, measured, external, sample);
         self.committed = Some(c);
         Ok(c.output)
     }
 
+    /// The observer's measurement over the step from the committed sample
+    /// `c` to `t` (x₂ and the nominal terms `nom` at `t`), with `u` the τ
+    /// the plant held over it: d_meas of [`measure`] with a = f₂ + B u at
+    /// both ends, weighted by the step's mean M₄ at force level.
+    fn measurement(
+        &self,
+        c: &Committed,
+        t: f64,
+        x2: &Vector4<f64>,
+        nom: &Nominal4,
+        u: &Vector4<f64>,
+    ) -> Vector4<f64> {
+        let a_start = c.f2 + c.b * u;
+        let a_end = nom.f2 + nom.b * u;
+        let d_meas = measure(t - c.t, &c.x2, x2, &a_start, &a_end);
+        match self.params.observer.level {
+            EstimateLevel::Acceleration => d_meas,
+            EstimateLevel::Force => (c.m4 + nom.m4) * d_meas * 0.5,
+        }
+    }
+
     /// The whole computation of one sample, without side effects.
-    fn evaluate(&self, t: f64, x: &State, external: &ReferenceSample) -> Committed {
+    fn evaluate(&self, t: f64, x: &State, external: &ReferenceSample, sample: Sample) -> Committed {
         let p = &self.params;
         let (k1, k2) = (p.gains.k1, p.gains.k2);
-        let x1 = Vector4::new(x[0], x[1], x[2], x[4]);
-        let x2 = Vector4::new(x[6], x[7], x[8], x[10]);
+        // The committed sample this one follows, if it is earlier.
+        let prev = self.committed.as_ref().filter(|c| t > c.t);
+        // The state the law uses: the measured one, or for a held sample
+        // the state predicted from the committed one (roll and yaw, outside
+        // the 4-DOF model, held).
+        let mut x = *x;
+        let (x1, x2) = match (sample, prev) {
+            (Sample::Held, Some(c)) => {
+                let (x1, x2) = c.predict(t);
+                for (i, j) in [(0, 0), (1, 1), (2, 2), (3, 4)] {
+                    x[j] = x1[i];
+                    x[6 + j] = x2[i];
+                }
+                (x1, x2)
+            }
+            _ => (
+                Vector4::new(x[0], x[1], x[2], x[4]),
+                Vector4::new(x[6], x[7], x[8], x[10]),
+            ),
+        };
         let theta = x1[3];
         let nom = self.model.terms(t, &x1, &x2);
 
@@ -464,24 +576,17 @@ impl<N: NominalDynamics> Controller<N> {
         let e1 = tracking_error(&x1, &r.x1d);
         let alpha1 = virtual_control(k1, theta, &e1, &r.dx1d);
 
-        // Observer: fold in the step since the committed sample.
-        let prev = self.committed.as_ref().filter(|c| t > c.t);
+        // Observer: fold in the step since the committed sample, if this
+        // sample is a new measurement and the committed one was too.
         let observer = match (prev, self.committed.as_ref()) {
-            (Some(c), _) => {
-                let h = t - c.t;
-                let held_u = Vector4::new(
-                    c.output.tau[0],
-                    c.output.tau[1],
-                    c.output.tau[2],
-                    c.output.tau[4],
-                );
-                let a_end = nom.f2 + nom.b * held_u;
-                let mut d_meas = measure(h, &c.x2, &x2, &c.a_start, &a_end);
-                if p.observer.level == EstimateLevel::Force {
-                    d_meas = (c.m4 + nom.m4) * d_meas * 0.5;
+            (Some(c), _) => match sample {
+                Sample::Measured { applied } if c.measured => {
+                    let u = tau4(&applied.unwrap_or(c.output.tau));
+                    let d_meas = self.measurement(c, t, &x2, &nom, &u);
+                    p.observer.update(&c.observer, t, t - c.t, &d_meas)
                 }
-                p.observer.update(&c.observer, t, h, &d_meas)
-            }
+                _ => c.observer,
+            },
             (None, Some(c)) => c.observer,
             (None, None) => ObserverState::zero(t),
         };
@@ -500,7 +605,7 @@ impl<N: NominalDynamics> Controller<N> {
         let filter = match (prev, self.committed.as_ref()) {
             (Some(c), _) => p
                 .filter
-                .propagate(&c.filter, &c.alpha1, c.theta, k1, t - c.t),
+                .propagate(&c.filter, &c.alpha1, c.x1[3], k1, t - c.t),
             (None, Some(c)) => c.filter,
             (None, None) => CommandFilterState::at_rest(&alpha1),
         };
@@ -531,21 +636,23 @@ impl<N: NominalDynamics> Controller<N> {
         );
 
         // Roll/yaw PD (extension) and limits.
-        let (k_roll, n_yaw) = roll_yaw_pd(&p.roll_yaw, x);
+        let (k_roll, n_yaw) = roll_yaw_pd(&p.roll_yaw, &x);
         let mut tau = Vector6::new(u4[0], u4[1], u4[2], k_roll, u4[3], n_yaw);
         if p.limits.enabled {
             for i in 0..6 {
                 tau[i] = tau[i].clamp(-p.limits.max[i], p.limits.max[i]);
             }
         }
-        let applied = Vector4::new(tau[0], tau[1], tau[2], tau[4]);
 
         Committed {
             t,
+            measured: matches!(sample, Sample::Measured { .. }),
+            x1,
             x2,
-            theta,
-            a_start: nom.f2 + nom.b * applied,
+            f2: nom.f2,
+            b: nom.b,
             m4: nom.m4,
+            d_a_hat,
             alpha1,
             observer,
             filter,

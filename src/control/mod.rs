@@ -23,7 +23,7 @@ pub mod reference;
 
 pub use controller::{
     AlphaDotMode, Committed, ControlError, ControlOutput, Controller, ControllerParams, Gains,
-    OutputLimits, RollYawParams,
+    OutputLimits, RollYawParams, Sample,
 };
 pub use filter::{CommandFilterParams, CommandFilterState};
 pub use model::{f1, Nominal4, NominalDynamics};

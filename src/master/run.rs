@@ -16,10 +16,13 @@
 //!   with the inputs of t_{k−1}: a one-step delay through it.
 //!
 //! Initialization: for each component fmi2SetupExperiment(start, stop),
-//! the start values (parameter bindings of the SSP, then `--set`), then
-//! fmi2EnterInitializationMode and fmi2ExitInitializationMode. Inputs keep
-//! their start values until the first exchange at t_0, which happens
-//! before the first fmi2DoStep.
+//! the start values (parameter bindings of the SSP, then `--set`) and
+//! fmi2EnterInitializationMode; then, with every component in
+//! Initialization Mode, one exchange of every connection in feedthrough
+//! order (for Jacobi too; SSD order if the graph has an algebraic loop), so
+//! that initial outputs computed from the start values reach the inputs
+//! they drive; then fmi2ExitInitializationMode for each. The exchange at
+//! t_0 of the loop below follows, before the first fmi2DoStep.
 
 use std::collections::HashMap;
 use std::io::IsTerminal;
@@ -382,6 +385,25 @@ pub fn run(config: &RunConfig) -> Result<RunResult, MasterError> {
             }
         }
         s.enter_initialization(start)?;
+    }
+    // Initial exchange, in Initialization Mode: every connected value once,
+    // in feedthrough order, so that each input holds its source's initial
+    // value (e.g. a changed initial state reaches the controller) before
+    // any component leaves Initialization Mode.
+    let init_order = match config.scheme {
+        Scheme::GaussSeidel => order.clone(),
+        Scheme::Jacobi => graph::gauss_seidel_order(&links, &md_refs).unwrap_or_else(|_| {
+            warnings.push(
+                "initial exchange in SSD order: the feedthrough graph has an algebraic loop".into(),
+            );
+            (0..links.len()).collect()
+        }),
+    };
+    for &j in &init_order {
+        let v = read_link(&mut slaves, &links[j], start)?;
+        write_link(&mut slaves, &links[j], v, start)?;
+    }
+    for s in slaves.iter_mut() {
         s.exit_initialization(start)?;
     }
 

@@ -18,8 +18,11 @@
 //!     the last j with |e_j| ≥ 0.03 D (t_0 if there is none); `None` if the
 //!     last sample is outside the band or D = 0.
 //! - **tracking**, per axis x, y, z (NED, m) and θ (rad): the error
-//!   e = `controller.error.c` if the table has it, else `plant.eta.c` −
-//!   `controller.reference.c` (θ wrapped to (−π, π]); its RMS √(mean e²) and
+//!   e = `plant.eta.c` − `controller.reference.c` (θ wrapped to (−π, π]) if
+//!   the table has both, else `controller.error.c` (the two agree under
+//!   Gauss–Seidel exchange; a Jacobi master reads the controller's error
+//!   before it sets the new state, so only the first is the error at t_k
+//!   in every master); its RMS √(mean e²) and
 //!   max |e| over the whole run and over t_k ≥ [`TRACKING_AFTER_S`] (0.5 s,
 //!   after the initial transient).
 //! - **control**: max_k |`controller.tau.c`| per channel X, Y, Z, M (and K, N
@@ -251,15 +254,17 @@ fn wrap(a: f64) -> f64 {
     }
 }
 
-/// The tracking error of `axis` (`x`, `y`, `z`, `theta`): the controller's
-/// `error.axis` output if present, else `eta.axis − reference.axis` (θ
-/// wrapped).
+/// The tracking error of `axis` (`x`, `y`, `z`, `theta`) at each row:
+/// `eta.axis − reference.axis` (θ wrapped) when the table has both, else
+/// the controller's `error.axis` output (module doc).
 pub fn tracking_error(run: &Table, axis: &str) -> Result<Vec<f64>, ReportError> {
-    if let Some(e) = run.column(&format!("controller.error.{axis}")) {
-        return Ok(e.to_vec());
-    }
-    let eta = run.require(&format!("plant.eta.{axis}"))?;
-    let reference = run.require(&format!("controller.reference.{axis}"))?;
+    let eta = run.column(&format!("plant.eta.{axis}"));
+    let reference = run.column(&format!("controller.reference.{axis}"));
+    let (Some(eta), Some(reference)) = (eta, reference) else {
+        return run
+            .require(&format!("controller.error.{axis}"))
+            .map(<[f64]>::to_vec);
+    };
     Ok(eta
         .iter()
         .zip(reference)
@@ -271,8 +276,8 @@ pub fn tracking_error(run: &Table, axis: &str) -> Result<Vec<f64>, ReportError> 
 ///
 /// Needs `plant.immersion`, `plant.disturbance.{X,Y,Z,M}`,
 /// `controller.disturbanceEstimate.{X,Y,Z,M}`, `controller.tau.{X,Y,Z,M}`
-/// and, per axis, `controller.error.c` or both `plant.eta.c` and
-/// `controller.reference.c`.
+/// and, per axis, both `plant.eta.c` and `controller.reference.c`, or
+/// `controller.error.c`.
 pub fn summarize(run: &Table) -> Result<Summary, ReportError> {
     let t = run.time();
     let immersion = run.require("plant.immersion")?;

@@ -303,7 +303,7 @@ fn s_ceil(t: f64) -> f64 {
 }
 
 #[test]
-fn summary_error_columns_take_precedence_and_theta_wraps() {
+fn summary_tracking_is_state_against_reference_and_theta_wraps() {
     let mut run = synthetic(0.1);
     // θ just below +π against a reference just above −π: error 0.02 rad.
     let n = run.len();
@@ -316,9 +316,19 @@ fn summary_error_columns_take_precedence_and_theta_wraps() {
     .unwrap();
     let s = summarize(&run).unwrap();
     close(s.tracking.theta.max_abs, 0.02, 1e-12);
+    // The controller's own error column (stale under Jacobi) does not
+    // override the state against the reference ...
     run.set_column("controller.error.theta", vec![0.5; n])
         .unwrap();
-    close(summarize(&run).unwrap().tracking.theta.rms, 0.5, 1e-15);
+    close(summarize(&run).unwrap().tracking.theta.max_abs, 0.02, 1e-12);
+    // ... and is used when the table has no reference.
+    let cols: Vec<(String, Vec<f64>)> = run
+        .names()
+        .filter(|c| *c != "controller.reference.theta")
+        .map(|c| (c.to_string(), run.column(c).unwrap().to_vec()))
+        .collect();
+    let without = Table::new(run.time().to_vec(), cols).unwrap();
+    close(summarize(&without).unwrap().tracking.theta.rms, 0.5, 1e-15);
 }
 
 #[test]

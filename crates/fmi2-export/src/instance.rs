@@ -416,7 +416,7 @@ impl<M: Model> Instance<M> {
                 self.model = backup;
                 return Err(format!("{e}; the previous parameter values are kept"));
             }
-            self.model.parameters_changed();
+            self.model.parameters_changed(self.time);
         }
         Ok(OK)
     }
@@ -471,7 +471,11 @@ impl<M: Model> Instance<M> {
     }
 
     /// fmi2DoStep: checks the communication point, step size and stop time,
-    /// then advances the model to exactly `t + h`.
+    /// then advances the model from where the instance stands (the time its
+    /// outputs belong to, which `t` matches within [`TIME_RTOL`]) to exactly
+    /// the master's `t + h`: the instance never drifts from the master's
+    /// grid, and a sample taken at the step's start is the one whose outputs
+    /// the master read.
     pub(crate) fn do_step(&mut self, t: f64, h: f64) -> Outcome {
         if !(h.is_finite() && h > 0.0) {
             return Err(format!(
@@ -492,9 +496,15 @@ impl<M: Model> Instance<M> {
                 ));
             }
         }
+        let start = self.time;
+        if end <= start {
+            return Err(format!(
+                "a step of {h} from {t} does not advance the time {start} (below its resolution)"
+            ));
+        }
         self.model
-            .do_step(t, h, &self.log)
-            .map_err(|e| format!("at t = {t}: {e}"))?;
+            .do_step(start, end - start, &self.log)
+            .map_err(|e| format!("at t = {start}: {e}"))?;
         self.time = end;
         self.dirty = true;
         Ok(OK)

@@ -284,10 +284,13 @@ pub trait Model: Default + Clone + Serialize + DeserializeOwned + Send + 'static
     /// allocate.
     fn update_outputs(&mut self, _t: f64) {}
 
-    /// A tunable parameter changed at a communication point and the new
-    /// values passed [`Model::validate`]: rebuild data derived from
-    /// parameters. Must not fail (validation already happened).
-    fn parameters_changed(&mut self) {}
+    /// A tunable parameter changed at the communication point `t` and the
+    /// new values passed [`Model::validate`]: rebuild data derived from
+    /// parameters and recompute the outputs they change, so that an output
+    /// read next belongs to the new values at `t` (not only those with
+    /// direct feedthrough, which [`Model::update_outputs`] refreshes). Must
+    /// not fail (validation already happened).
+    fn parameters_changed(&mut self, _t: f64) {}
 
     /// Rebuild data skipped by serde (caches) after deserialization.
     fn after_deserialize(&mut self) {}

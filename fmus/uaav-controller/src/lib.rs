@@ -2,27 +2,42 @@
 //! disturbance observer ([`uaav::control`]) as an FMI 2.0 Co-Simulation FMU
 //! (SPEC sections 4 and 5).
 //!
-//! Sampling: τ depends algebraically on the measured state (direct
-//! feedthrough). Whenever the master sets inputs, the next `fmi2GetReal`
-//! returns [`Controller::output`] for them; `fmi2DoStep(t, h)` commits the
-//! sample at t (the observer and the command filter advance only there), and
-//! until new inputs arrive the outputs stay those of the committed sample, so
-//! a Jacobi master reads the τ that was computed for the previous inputs.
+//! Time semantics (docs/controller.md section 4):
+//! - Whenever the master sets inputs, the next `fmi2GetReal` returns the
+//!   outputs for them at the current communication point (direct
+//!   feedthrough, declared in ModelStructure). New `eta.*`/`nu.*` are a new
+//!   measurement ([`Sample::Measured`]), with the τ the plant held over the
+//!   last step from `appliedTau.*` when the master set them.
+//! - `fmi2DoStep(t, h)` commits the sample at t (the observer and the
+//!   command filter advance only there). Afterwards every output belongs to
+//!   t + h: evaluated there with the inputs held ([`Sample::Held`]: the
+//!   reference moves on, nothing is measured) until new inputs arrive.
+//! - `appliedTau.*` never set (a third-party plant without that output): the
+//!   observer takes the controller's own last τ as the one the plant held,
+//!   which is right under Gauss–Seidel exchange only; logged once under
+//!   `logExchange`.
 
 use fmi2_export::{
     export_fmi2, Causality, DefaultExperiment, Initial, Log, Model, ModelError, ModelInfo, Value,
     Variability, Variable,
 };
+use nalgebra::Vector6;
 use serde::{Deserialize, Serialize};
 use uaav::control::{
     AlphaDotMode, ControlOutput, Controller, ControllerParams, EstimateLevel, ObserverOrder,
-    ReferenceMode, ReferenceSample,
+    ReferenceMode, ReferenceSample, Sample,
 };
 use uaav::physics::params::ParamError;
 use uaav::physics::plant::State;
 
 /// modelIdentifier: the name of the shared library inside the FMU.
 pub const MODEL_IDENTIFIER: &str = "UaavController";
+
+/// The log category of the exchange assumption.
+const LOG_EXCHANGE: &str = "logExchange";
+
+/// Bits of the `appliedTau.*` channels the observer uses: X, Y, Z, M.
+const OBSERVED_CHANNELS: u8 = 0b01_0111;
 
 /// The FMU's whole value: parameters, inputs, the controller and its outputs.
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -36,8 +51,15 @@ pub struct UaavController {
     /// The external reference (inputs `referenceInput.*`, used when
     /// `reference.mode` = 1).
     external: ReferenceSample,
-    /// Inputs were set since the last committed sample.
-    fresh: bool,
+    /// The τ the plant held over the last step (inputs `appliedTau.*`).
+    applied: Vector6<f64>,
+    /// `eta.*`/`nu.*` were set since the last committed sample: they are a
+    /// new measurement.
+    state_fresh: bool,
+    /// Bit i: `appliedTau` channel i was set since the last committed sample.
+    applied_set: u8,
+    /// The Gauss–Seidel fallback has been logged.
+    fallback_logged: bool,
     /// The outputs at the current communication point.
     out: ControlOutput,
 }
@@ -61,9 +83,77 @@ impl Default for UaavController {
             controller: None,
             measured,
             external: ReferenceSample::default(),
-            fresh: true,
+            applied: Vector6::zeros(),
+            state_fresh: false,
+            applied_set: 0,
+            fallback_logged: false,
             out: ControlOutput::default(),
         }
+    }
+}
+
+impl UaavController {
+    /// What the inputs held now are: a new measurement (with the applied τ
+    /// of the channels the master set, the controller's own committed τ
+    /// for the others) or the committed sample's state, held.
+    fn sample(&self) -> Sample {
+        if !self.state_fresh {
+            return Sample::Held;
+        }
+        if self.applied_set == 0 {
+            return Sample::GAUSS_SEIDEL;
+        }
+        let own = self
+            .controller
+            .as_ref()
+            .and_then(|c| c.committed())
+            .map_or_else(Vector6::zeros, |c| c.output.tau);
+        let applied = Vector6::from_fn(|i, _| {
+            if self.applied_set & (1 << i) != 0 {
+                self.applied[i]
+            } else {
+                own[i]
+            }
+        });
+        Sample::Measured {
+            applied: Some(applied),
+        }
+    }
+
+    /// Logs, once, that the observer assumes Gauss–Seidel exchange for the
+    /// `appliedTau` channels the master did not set, when the sample about
+    /// to be committed measures a step.
+    fn log_fallback(&mut self, t: f64, log: &dyn Log) {
+        let measures = self
+            .controller
+            .as_ref()
+            .and_then(|c| c.committed())
+            .is_some_and(|c| c.measured && t > c.t);
+        let missing = OBSERVED_CHANNELS & !self.applied_set;
+        if self.fallback_logged
+            || !self.state_fresh
+            || !measures
+            || missing == 0
+            || !log.enabled(LOG_EXCHANGE)
+        {
+            return;
+        }
+        let names: Vec<&str> = uaav::interface::APPLIED_TAU
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| missing & (1 << i) != 0)
+            .map(|(_, n)| *n)
+            .collect();
+        log.log(
+            LOG_EXCHANGE,
+            &format!(
+                "t = {t}: {} not set by the master: the observer takes this controller's own \
+                 last tau as the one the plant held over the step, which assumes Gauss-Seidel \
+                 exchange (connect the plant's appliedTau.* outputs for any other order; logged once)",
+                names.join(", ")
+            ),
+        );
+        self.fallback_logged = true;
     }
 }
 
@@ -89,7 +179,7 @@ impl Model for UaavController {
 
     fn initialize(&mut self, start_time: f64, log: &dyn Log) -> Result<(), ModelError> {
         let c = Controller::new(self.params.clone()).map_err(model_error)?;
-        self.out = c.output(start_time, &self.measured, &self.external);
+        self.out = c.output(start_time, &self.measured, &self.external, self.sample());
         if log.enabled("logEvents") {
             log.log(
                 "logEvents",
@@ -101,34 +191,33 @@ impl Model for UaavController {
             );
         }
         self.controller = Some(c);
-        self.fresh = true;
         Ok(())
     }
 
-    fn do_step(&mut self, t: f64, _h: f64, _log: &dyn Log) -> Result<(), ModelError> {
+    fn do_step(&mut self, t: f64, _h: f64, log: &dyn Log) -> Result<(), ModelError> {
+        self.log_fallback(t, log);
+        let sample = self.sample();
         let c = self
             .controller
             .as_mut()
             .ok_or_else(|| ModelError::new("fmi2DoStep before initialization"))?;
-        // The sample at t (the inputs the master set at this communication
-        // point) is accepted: its τ is what the plant holds over the step.
-        self.out = c
-            .commit(t, &self.measured, &self.external)
+        // The sample at t (the inputs held at this communication point) is
+        // accepted; the outputs are re-evaluated at t + h by update_outputs.
+        c.commit(t, &self.measured, &self.external, sample)
             .map_err(|e| ModelError::new(format!("sample at t = {t} refused: {e}")))?;
-        self.fresh = false;
+        self.state_fresh = false;
+        self.applied_set = 0;
         Ok(())
     }
 
     fn update_outputs(&mut self, t: f64) {
+        let sample = self.sample();
         match &self.controller {
-            Some(c) if self.fresh || c.committed().is_none() => {
-                self.out = c.output(t, &self.measured, &self.external);
-            }
-            Some(_) => {} // stale inputs: keep the committed sample's outputs
+            Some(c) => self.out = c.output(t, &self.measured, &self.external, sample),
             None => {
                 // InitializationMode: the outputs of the start values.
                 if let Ok(c) = Controller::new(self.params.clone()) {
-                    self.out = c.output(t, &self.measured, &self.external);
+                    self.out = c.output(t, &self.measured, &self.external, sample);
                 }
             }
         }
@@ -151,22 +240,10 @@ pub fn documentation_html() -> String {
 // The declaration.
 
 /// The measured-state inputs (SPEC 5: exactly the plant's output names).
-const STATE_INPUTS: &[&str] = &uaav::interface::STATE;
+const STATE_INPUTS: [&str; 12] = uaav::interface::STATE;
 
-/// Every input: the state and the external reference.
-const ALL_INPUTS: &[&str] = &[
-    "eta.x",
-    "eta.y",
-    "eta.z",
-    "eta.phi",
-    "eta.theta",
-    "eta.psi",
-    "nu.u",
-    "nu.v",
-    "nu.w",
-    "nu.p",
-    "nu.q",
-    "nu.r",
+/// The external reference inputs (used when `reference.mode` = 1).
+const REFERENCE_INPUTS: [&str; 12] = [
     "referenceInput.x",
     "referenceInput.y",
     "referenceInput.z",
@@ -181,9 +258,42 @@ const ALL_INPUTS: &[&str] = &[
     "referenceInput.ddtheta",
 ];
 
-/// A Real input; setting it marks the inputs fresh.
+/// The applied-τ inputs (the plant's `appliedTau.*`).
+const APPLIED_INPUTS: [&str; 6] = uaav::interface::APPLIED_TAU;
+
+/// `a` followed by `b` (for the dependency lists below).
+const fn concat<const A: usize, const B: usize, const N: usize>(
+    a: [&'static str; A],
+    b: [&'static str; B],
+) -> [&'static str; N] {
+    assert!(A + B == N, "concat: wrong output length");
+    let mut out = [""; N];
+    let mut i = 0;
+    while i < A {
+        out[i] = a[i];
+        i += 1;
+    }
+    while i < N {
+        out[i] = b[i - A];
+        i += 1;
+    }
+    out
+}
+
+/// e₁, V₂: the measured state against the reference.
+const TRACKING_DEPS: [&str; 24] = concat(STATE_INPUTS, REFERENCE_INPUTS);
+/// d̂: the measurement uses the state and the applied τ.
+const ESTIMATE_DEPS: [&str; 18] = concat(STATE_INPUTS, APPLIED_INPUTS);
+/// τ X, Y, Z, M (eq 21): tracking and the estimate.
+const CONTROL_DEPS: [&str; 30] = concat(TRACKING_DEPS, APPLIED_INPUTS);
+
+/// A Real input; `$on_set` records what setting it means for the next
+/// sample.
 macro_rules! input {
     ($name:literal, $unit:literal, $desc:literal, |$m:ident| $place:expr) => {
+        input!($name, $unit, $desc, |$m| $place, {})
+    };
+    ($name:literal, $unit:literal, $desc:literal, |$m:ident| $place:expr, $on_set:block) => {
         Variable {
             name: $name,
             description: $desc,
@@ -198,11 +308,29 @@ macro_rules! input {
                 get: |$m: &UaavController| $place,
                 set: Some(|$m: &mut UaavController, v: f64| {
                     $place = v;
-                    $m.fresh = true;
+                    $on_set
                 }),
             },
             depends_on: &[],
         }
+    };
+}
+
+/// A measured-state input: setting it makes the inputs a new measurement.
+macro_rules! state_input {
+    ($name:literal, $unit:literal, $desc:literal, $i:literal) => {
+        input!($name, $unit, $desc, |m| m.measured[$i], {
+            m.state_fresh = true;
+        })
+    };
+}
+
+/// An applied-τ input: setting it tells the observer that channel.
+macro_rules! applied_input {
+    ($name:literal, $unit:literal, $desc:literal, $i:literal) => {
+        input!($name, $unit, $desc, |m| m.applied[$i], {
+            m.applied_set |= 1 << $i;
+        })
     };
 }
 
@@ -261,38 +389,38 @@ macro_rules! declare_variables {
         /// Every variable of UaavController, in value-reference order (vr = index + 1).
         pub static VARIABLES: &[Variable<UaavController>] = &[
             // --- control outputs (direct feedthrough) ---------------------
-            output!("tau.X", "N", ALL_INPUTS, "Control surge force, body x (eq 21, 28)", |m| m.out.tau[0]),
-            output!("tau.Y", "N", ALL_INPUTS, "Control sway force, body y", |m| m.out.tau[1]),
-            output!("tau.Z", "N", ALL_INPUTS, "Control heave force, body z", |m| m.out.tau[2]),
-            output!("tau.K", "N.m", STATE_INPUTS, "Control roll moment (roll/yaw PD regulator)", |m| m.out.tau[3]),
-            output!("tau.M", "N.m", ALL_INPUTS, "Control pitch moment", |m| m.out.tau[4]),
-            output!("tau.N", "N.m", STATE_INPUTS, "Control yaw moment (roll/yaw PD regulator)", |m| m.out.tau[5]),
-            output!("disturbanceEstimate.X", "N", ALL_INPUTS, "Observer estimate of the surge disturbance force", |m| m.out.disturbance_estimate[0]),
-            output!("disturbanceEstimate.Y", "N", ALL_INPUTS, "Observer estimate of the sway disturbance force", |m| m.out.disturbance_estimate[1]),
-            output!("disturbanceEstimate.Z", "N", ALL_INPUTS, "Observer estimate of the heave disturbance force", |m| m.out.disturbance_estimate[2]),
-            output!("disturbanceEstimate.M", "N.m", ALL_INPUTS, "Observer estimate of the pitch disturbance moment", |m| m.out.disturbance_estimate[3]),
-            output!("reference.x", "m", ALL_INPUTS, "Desired north position x_d", |m| m.out.reference[0]),
-            output!("reference.y", "m", ALL_INPUTS, "Desired east position y_d", |m| m.out.reference[1]),
-            output!("reference.z", "m", ALL_INPUTS, "Desired down position z_d = -h_d (NED)", |m| m.out.reference[2]),
-            output!("reference.theta", "rad", ALL_INPUTS, "Desired pitch angle theta_d", |m| m.out.reference[3]),
-            output!("error.x", "m", ALL_INPUTS, "Tracking error e1 = x - x_d (eq 15)", |m| m.out.error[0]),
-            output!("error.y", "m", ALL_INPUTS, "Tracking error y - y_d", |m| m.out.error[1]),
-            output!("error.z", "m", ALL_INPUTS, "Tracking error z - z_d (NED)", |m| m.out.error[2]),
-            output!("error.theta", "rad", ALL_INPUTS, "Tracking error theta - theta_d", |m| m.out.error[3]),
-            output!("lyapunov", "1", ALL_INPUTS, "V2 = (e1'e1 + e2'e2)/2 (eq 19)", |m| m.out.lyapunov),
+            output!("tau.X", "N", &CONTROL_DEPS, "Control surge force, body x (eq 21, 28)", |m| m.out.tau[0]),
+            output!("tau.Y", "N", &CONTROL_DEPS, "Control sway force, body y", |m| m.out.tau[1]),
+            output!("tau.Z", "N", &CONTROL_DEPS, "Control heave force, body z", |m| m.out.tau[2]),
+            output!("tau.K", "N.m", &STATE_INPUTS, "Control roll moment (roll/yaw PD regulator)", |m| m.out.tau[3]),
+            output!("tau.M", "N.m", &CONTROL_DEPS, "Control pitch moment", |m| m.out.tau[4]),
+            output!("tau.N", "N.m", &STATE_INPUTS, "Control yaw moment (roll/yaw PD regulator)", |m| m.out.tau[5]),
+            output!("disturbanceEstimate.X", "N", &ESTIMATE_DEPS, "Observer estimate of the surge disturbance force", |m| m.out.disturbance_estimate[0]),
+            output!("disturbanceEstimate.Y", "N", &ESTIMATE_DEPS, "Observer estimate of the sway disturbance force", |m| m.out.disturbance_estimate[1]),
+            output!("disturbanceEstimate.Z", "N", &ESTIMATE_DEPS, "Observer estimate of the heave disturbance force", |m| m.out.disturbance_estimate[2]),
+            output!("disturbanceEstimate.M", "N.m", &ESTIMATE_DEPS, "Observer estimate of the pitch disturbance moment", |m| m.out.disturbance_estimate[3]),
+            output!("reference.x", "m", &REFERENCE_INPUTS, "Desired north position x_d", |m| m.out.reference[0]),
+            output!("reference.y", "m", &REFERENCE_INPUTS, "Desired east position y_d", |m| m.out.reference[1]),
+            output!("reference.z", "m", &REFERENCE_INPUTS, "Desired down position z_d = -h_d (NED)", |m| m.out.reference[2]),
+            output!("reference.theta", "rad", &REFERENCE_INPUTS, "Desired pitch angle theta_d", |m| m.out.reference[3]),
+            output!("error.x", "m", &TRACKING_DEPS, "Tracking error e1 = x - x_d (eq 15)", |m| m.out.error[0]),
+            output!("error.y", "m", &TRACKING_DEPS, "Tracking error y - y_d", |m| m.out.error[1]),
+            output!("error.z", "m", &TRACKING_DEPS, "Tracking error z - z_d (NED)", |m| m.out.error[2]),
+            output!("error.theta", "rad", &TRACKING_DEPS, "Tracking error theta - theta_d", |m| m.out.error[3]),
+            output!("lyapunov", "1", &TRACKING_DEPS, "V2 = (e1'e1 + e2'e2)/2 (eq 19)", |m| m.out.lyapunov),
             // --- measured state (SPEC 5) ----------------------------------
-            input!("eta.x", "m", "Measured north position (NED)", |m| m.measured[0]),
-            input!("eta.y", "m", "Measured east position", |m| m.measured[1]),
-            input!("eta.z", "m", "Measured down position (z > 0 under water)", |m| m.measured[2]),
-            input!("eta.phi", "rad", "Measured roll angle (eq 2)", |m| m.measured[3]),
-            input!("eta.theta", "rad", "Measured pitch angle", |m| m.measured[4]),
-            input!("eta.psi", "rad", "Measured yaw angle", |m| m.measured[5]),
-            input!("nu.u", "m/s", "Measured surge velocity", |m| m.measured[6]),
-            input!("nu.v", "m/s", "Measured sway velocity", |m| m.measured[7]),
-            input!("nu.w", "m/s", "Measured heave velocity", |m| m.measured[8]),
-            input!("nu.p", "rad/s", "Measured roll rate", |m| m.measured[9]),
-            input!("nu.q", "rad/s", "Measured pitch rate", |m| m.measured[10]),
-            input!("nu.r", "rad/s", "Measured yaw rate", |m| m.measured[11]),
+            state_input!("eta.x", "m", "Measured north position (NED)", 0),
+            state_input!("eta.y", "m", "Measured east position", 1),
+            state_input!("eta.z", "m", "Measured down position (z > 0 under water)", 2),
+            state_input!("eta.phi", "rad", "Measured roll angle (eq 2)", 3),
+            state_input!("eta.theta", "rad", "Measured pitch angle", 4),
+            state_input!("eta.psi", "rad", "Measured yaw angle", 5),
+            state_input!("nu.u", "m/s", "Measured surge velocity", 6),
+            state_input!("nu.v", "m/s", "Measured sway velocity", 7),
+            state_input!("nu.w", "m/s", "Measured heave velocity", 8),
+            state_input!("nu.p", "rad/s", "Measured roll rate", 9),
+            state_input!("nu.q", "rad/s", "Measured pitch rate", 10),
+            state_input!("nu.r", "rad/s", "Measured yaw rate", 11),
             // --- external reference (reference.mode = 1) ------------------
             input!("referenceInput.x", "m", "External x_d", |m| m.external.x1d[0]),
             input!("referenceInput.y", "m", "External y_d", |m| m.external.x1d[1]),
@@ -306,6 +434,13 @@ macro_rules! declare_variables {
             input!("referenceInput.ddy", "m/s2", "External d2y_d/dt2", |m| m.external.ddx1d[1]),
             input!("referenceInput.ddz", "m/s2", "External d2z_d/dt2", |m| m.external.ddx1d[2]),
             input!("referenceInput.ddtheta", "rad/s2", "External d2theta_d/dt2", |m| m.external.ddx1d[3]),
+            // --- the tau the plant held over the last step ----------------
+            applied_input!("appliedTau.X", "N", "Surge force the plant held over the step that ended here (plant output appliedTau.X); unset: this controller's own last tau.X (Gauss-Seidel)", 0),
+            applied_input!("appliedTau.Y", "N", "Sway force the plant held over the last step", 1),
+            applied_input!("appliedTau.Z", "N", "Heave force the plant held over the last step", 2),
+            applied_input!("appliedTau.K", "N.m", "Roll moment the plant held over the last step (not used by the observer)", 3),
+            applied_input!("appliedTau.M", "N.m", "Pitch moment the plant held over the last step", 4),
+            applied_input!("appliedTau.N", "N.m", "Yaw moment the plant held over the last step (not used by the observer)", 5),
             // --- enumerations ---------------------------------------------
             code!("observer.order", 2, "Disturbance observer: 0 off, 1 the paper's first-order NDO (eq 23-27), 2 second-order (d, d-dot) observer", ObserverOrder, |m| m.params.observer.order),
             code!("observer.level", 1, "What the observer filters: 0 the disturbance acceleration (paper), 1 the generalized force (exact lag while the mass matrix changes)", EstimateLevel, |m| m.params.observer.level),
@@ -352,6 +487,10 @@ static INFO: ModelInfo<UaavController> = ModelInfo {
         step_size: 1e-3,
     },
     units: uaav::unit_definitions!(),
-    log_categories: &[],
+    log_categories: &[(
+        LOG_EXCHANGE,
+        "What the observer assumes about the master's exchange: logged once when appliedTau.* \
+         is not set and the controller's own last tau is taken as the one the plant held",
+    )],
     variables: VARIABLES,
 };

@@ -3,8 +3,9 @@
 
 use fmi2_export::driver::{FmuState, Slave};
 use fmi2_export::fmi2::{fmi2Status_fmi2Error as ERROR, fmi2Status_fmi2OK as OK};
-use uaav::control::{Controller, ControllerParams, ReferenceSample};
-use uaav::interface::{STATE, TAU};
+use nalgebra::Vector6;
+use uaav::control::{Controller, ControllerParams, Reference, ReferenceSample, Sample};
+use uaav::interface::{APPLIED_TAU, STATE, TAU};
 use uaav::physics::plant::{Plant, State};
 use uaav::physics::PlantParams;
 use uaav_controller::{UaavController, FMI2_FUNCTIONS};
@@ -70,33 +71,121 @@ fn call_sequence_follows_the_fmi2_state_machine() {
     assert!(passed > 100, "only {passed} checks ran");
 }
 
-/// After the master sets the state inputs, tau.* is the library's control
-/// for exactly those inputs (no delay), and fmi2DoStep holds it.
+/// After the master sets the state and applied-τ inputs, tau.* is the
+/// library's control for exactly those inputs (no delay); fmi2DoStep
+/// commits that sample, and the outputs read next, before any input is
+/// set, are the library's outputs at t + h for the inputs held.
 #[test]
-fn tau_is_the_control_for_the_inputs_just_set() {
+fn tau_is_the_control_for_the_inputs_just_set_and_moves_on_after_a_step() {
     let mut s = started("feedthrough");
     let mut lib = Controller::new(ControllerParams::default()).expect("controller");
     let ext = ReferenceSample::default();
     // The FMU's time after a step is the communication point plus h, so
     // the outputs between steps are evaluated at that accumulated time.
     let mut t = 0.0;
+    let mut applied = Vector6::zeros();
     for k in 0..50 {
         let x = measured(k);
         assert_eq!(s.set_real(&vrs(&STATE), x.as_slice()), OK);
-        let expected = lib.output(t, &x, &ext).tau;
+        assert_eq!(s.set_real(&vrs(&APPLIED_TAU), applied.as_slice()), OK);
+        let sample = Sample::Measured {
+            applied: Some(applied),
+        };
+        let expected = lib.output(t, &x, &ext, sample).tau;
         assert_eq!(tau(&mut s).as_slice(), expected.as_slice(), "t = {t}");
-        // Committing gives the same τ, and the outputs stay until new inputs.
         assert_eq!(s.do_step(t, H), OK);
-        let committed = lib.commit(t, &x, &ext).expect("commit").tau;
+        let committed = lib.commit(t, &x, &ext, sample).expect("commit").tau;
         assert_eq!(committed, expected);
+        let held = lib.output(t + H, &x, &ext, Sample::Held).tau;
         assert_eq!(
             tau(&mut s).as_slice(),
-            committed.as_slice(),
-            "stale inputs at t = {}",
+            held.as_slice(),
+            "held inputs at t = {}",
             t + H
         );
+        // The plant of this test holds 90% of the control (a saturating actuator).
+        applied = committed * 0.9;
         t += H;
     }
+}
+
+/// FMI 2.0 CS time semantics: one fmi2DoStep(0, 0.05) and no input set in
+/// between, and the controller's reference is eq 31 at t = 0.05 (and the
+/// error is the held state against it).
+#[test]
+fn outputs_after_one_step_belong_to_its_end() {
+    let mut s = started("semantics");
+    let x = measured(0);
+    assert_eq!(s.set_real(&vrs(&STATE), x.as_slice()), OK);
+    let z0 = s.real(vr("reference.z"));
+    assert_eq!(s.do_step(0.0, 0.05), OK);
+    let expected = Reference::eq31(0.05, ControllerParams::default().reference.theta_d).x1d;
+    let z = s.real(vr("reference.z"));
+    assert_eq!(z, expected[2], "reference.z after the step");
+    assert_ne!(z, z0);
+    assert_eq!(s.real(vr("reference.x")), expected[0]);
+    assert_eq!(s.real(vr("reference.theta")), expected[3]);
+    let mut lib = Controller::new(ControllerParams::default()).expect("controller");
+    let ext = ReferenceSample::default();
+    lib.commit(0.0, &x, &ext, Sample::GAUSS_SEIDEL)
+        .expect("commit");
+    let held = lib.output(0.05, &x, &ext, Sample::Held);
+    assert_eq!(s.real(vr("error.z")), held.error[2]);
+    assert_eq!(tau(&mut s).as_slice(), held.tau.as_slice());
+}
+
+/// Without `appliedTau.*` the observer takes the controller's own τ (the
+/// Gauss–Seidel assumption) and says so once under `logExchange`; setting
+/// only some channels falls back for the others; setting all of them to
+/// the controller's own τ is the Gauss–Seidel result exactly.
+#[test]
+fn applied_tau_fallback_is_gauss_seidel_and_logged_once() {
+    let run = |applied: Option<(&[&str], f64)>| {
+        let mut s = Slave::new(&FMI2_FUNCTIONS, "fallback", &guid(), true).expect("instantiate");
+        assert_eq!(s.initialize(0.0, None), OK);
+        let mut out = Vec::new();
+        let mut last = [0.0; 6];
+        for k in 0..20 {
+            let t = k as f64 * H;
+            assert_eq!(s.set_real(&vrs(&STATE), measured(k).as_slice()), OK);
+            if let Some((names, factor)) = applied {
+                let idx: Vec<usize> = names
+                    .iter()
+                    .map(|n| APPLIED_TAU.iter().position(|a| a == n).unwrap())
+                    .collect();
+                let v: Vec<f64> = idx.iter().map(|&i| factor * last[i]).collect();
+                assert_eq!(s.set_real(&vrs(names), &v), OK);
+            }
+            last = tau(&mut s);
+            out.push(last);
+            assert_eq!(s.do_step(t, H), OK);
+        }
+        let logged = s
+            .take_messages()
+            .into_iter()
+            .filter(|m| m.category == "logExchange")
+            .map(|m| m.message)
+            .collect::<Vec<_>>();
+        (out, logged)
+    };
+    let (gs, logged) = run(None);
+    assert_eq!(logged.len(), 1, "{logged:?}");
+    assert!(logged[0].contains("Gauss-Seidel") && logged[0].contains("appliedTau.X"));
+    let (own, logged) = run(Some((&APPLIED_TAU, 1.0)));
+    assert!(logged.is_empty(), "{logged:?}");
+    assert_eq!(
+        own, gs,
+        "appliedTau = own tau must be the Gauss-Seidel loop"
+    );
+    let (scaled, _) = run(Some((&APPLIED_TAU, 0.5)));
+    assert_ne!(scaled, gs, "appliedTau is not used");
+    let (partial, logged) = run(Some((
+        &["appliedTau.X", "appliedTau.Y", "appliedTau.Z"],
+        1.0,
+    )));
+    assert_eq!(partial, gs);
+    assert_eq!(logged.len(), 1, "{logged:?}");
+    assert!(logged[0].contains("appliedTau.M") && !logged[0].contains("appliedTau.X"));
 }
 
 #[test]
@@ -107,6 +196,8 @@ fn state_save_restore_and_serialization_reproduce_the_outputs() {
             .map(|k| {
                 let t = k as f64 * H;
                 assert_eq!(s.set_real(&vrs(&STATE), measured(k).as_slice()), OK);
+                let applied = [1.0 + k as f64, 0.0, -20.0, 0.0, 3.0, 0.0];
+                assert_eq!(s.set_real(&vrs(&APPLIED_TAU), &applied), OK);
                 let out = tau(s);
                 assert_eq!(s.do_step(t, H), OK);
                 out

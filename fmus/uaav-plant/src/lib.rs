@@ -29,6 +29,9 @@ pub struct UaavPlant {
     x: State,
     /// τ, the input, held over a step.
     tau: Vector6<f64>,
+    /// The τ held over the step that ended at the current communication
+    /// point (output `appliedTau.*`; zero before the first step).
+    applied: Vector6<f64>,
     /// Outputs that are not part of x, at the current communication point.
     immersion: f64,
     phase: i32,
@@ -47,6 +50,7 @@ impl Default for UaavPlant {
             plant: None,
             x,
             tau: Vector6::zeros(),
+            applied: Vector6::zeros(),
             immersion: f64::NAN,
             phase: 0,
             disturbance: Vector6::zeros(),
@@ -104,6 +108,7 @@ impl Model for UaavPlant {
         let before = self.phase;
         let result = plant.integrate(t, h, &mut self.x, &self.tau);
         if result.is_ok() {
+            self.applied = self.tau;
             self.diagnose(&plant, t + h);
         }
         self.plant = Some(plant);
@@ -135,16 +140,20 @@ impl Model for UaavPlant {
         }
     }
 
-    fn parameters_changed(&mut self) {
-        // Tunable parameters (synthetic load, wind) changed at a
-        // communication point: rebuild the model from the new values.
-        if let Some(plant) = self.plant.as_mut() {
-            if plant.params() != &self.params {
-                if let Ok(p) = Plant::new(self.params.clone()) {
-                    *plant = p;
-                }
+    fn parameters_changed(&mut self, t: f64) {
+        // Tunable parameters (synthetic load, wind) changed at the
+        // communication point t: rebuild the model from the new values and
+        // re-evaluate the outputs beyond x (disturbance.*) at t.
+        let Some(mut plant) = self.plant.take() else {
+            return;
+        };
+        if plant.params() != &self.params {
+            if let Ok(p) = Plant::new(self.params.clone()) {
+                plant = p;
             }
         }
+        self.diagnose(&plant, t);
+        self.plant = Some(plant);
     }
 }
 
@@ -185,15 +194,19 @@ macro_rules! input {
     };
 }
 
-/// A Real output; the plant has no direct feedthrough.
+/// A Real output; the plant has no direct feedthrough. `initial` defaults
+/// to calculated.
 macro_rules! output {
     ($name:literal, $unit:literal, $desc:literal, |$m:ident| $value:expr) => {
+        output!($name, $unit, $desc, Calculated, |$m| $value)
+    };
+    ($name:literal, $unit:literal, $desc:literal, $initial:ident, |$m:ident| $value:expr) => {
         Variable {
             name: $name,
             description: $desc,
             causality: Causality::Output,
             variability: Variability::Continuous,
-            initial: Some(Initial::Calculated),
+            initial: Some(Initial::$initial),
             value: Value::Real {
                 unit: Some($unit),
                 display_unit: None,
@@ -244,6 +257,12 @@ macro_rules! declare_variables {
         output!("disturbance.M", "N.m", "Applied disturbance, pitch moment about the body origin (eq 11 for waves)", |m| m.disturbance[4]),
         output!("disturbance.N", "N.m", "Applied disturbance, yaw moment about the body origin", |m| m.disturbance[5]),
         output!("waveElevation", "m", "Free-surface elevation at the body origin, positive up (eq 8)", |m| m.wave_elevation),
+        output!("appliedTau.X", "N", "Control surge force the plant held over the step that ended here (start value before the first step)", Exact, |m| m.applied[0]),
+        output!("appliedTau.Y", "N", "Control sway force held over the last step", Exact, |m| m.applied[1]),
+        output!("appliedTau.Z", "N", "Control heave force held over the last step", Exact, |m| m.applied[2]),
+        output!("appliedTau.K", "N.m", "Control roll moment held over the last step", Exact, |m| m.applied[3]),
+        output!("appliedTau.M", "N.m", "Control pitch moment held over the last step", Exact, |m| m.applied[4]),
+        output!("appliedTau.N", "N.m", "Control yaw moment held over the last step", Exact, |m| m.applied[5]),
         // --- interface of SPEC 5: inputs --------------------------------------
         input!("tau.X", "N", "Control surge force, body x", 0),
         input!("tau.Y", "N", "Control sway force, body y", 1),
