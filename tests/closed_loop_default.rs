@@ -313,23 +313,47 @@ fn observer_figures(r: &Run, ch: &Channel, order: ObserverOrder, c: f64) -> Obse
 // ---------------------------------------------------------------------------
 // Tracking and phases.
 
-/// Default scenario, paper's controller (first-order NDO, analytic α̇₁):
-/// after 0.5 s |e_x|, |e_z| < 0.05 m and |e_θ| < 0.02 rad; the phase
-/// timings of figure 5a, nose out (first λ < 1) at 0.9 ± 0.1 s and fully out
-/// (first λ = 0) at 1.8 ± 0.1 s.
+/// The tracking figures README states for the default scenario (max after
+/// 0.5 s and RMS over the whole run, [x y z θ]), per observer order, and the
+/// bounds asserted: about twice each.
+struct TrackingClaim {
+    order: ObserverOrder,
+    /// README: max |e| after 0.5 s.
+    max_after: [f64; 4],
+    /// README: RMS over the whole run.
+    rms_all: [f64; 4],
+}
+
+const TRACKING_CLAIMS: [TrackingClaim; 2] = [
+    TrackingClaim {
+        order: ObserverOrder::First,
+        // e_y: docs/controller.md section 7.
+        max_after: [0.40e-3, 8.6e-5, 2.9e-3, 1.8e-4],
+        rms_all: [1.1e-3, 3.8e-5, 7.0e-3, 5.6e-5],
+    },
+    TrackingClaim {
+        order: ObserverOrder::Second,
+        max_after: [0.33e-3, 8.8e-6, 2.8e-3, 1.8e-4],
+        rms_all: [1.1e-3, 4.3e-6, 7.0e-3, 5.0e-5],
+    },
+];
+
+/// Default scenario, paper's controller (analytic α̇₁), both observer
+/// orders: the tracking errors README states, each within twice its value
+/// (max after 0.5 s and RMS over the run, per axis).
 #[test]
-fn default_scenario_tracks_and_exits_on_time() {
-    for order in [ObserverOrder::First, ObserverOrder::Second] {
+fn default_scenario_tracks_as_readme_states() {
+    for claim in &TRACKING_CLAIMS {
         let r = simulate(
             PlantParams::default(),
-            params(order, AlphaDotMode::Analytic),
+            params(claim.order, AlphaDotMode::Analytic),
             Scheme::GaussSeidel,
         );
         let (max, rms) = error_stats(&r, 0.5);
         let (max_all, rms_all) = error_stats(&r, 0.0);
         println!(
             "observer order {}: tracking error after 0.5 s (whole run in brackets)",
-            order.code()
+            claim.order.code()
         );
         for (i, n) in ["x [m]", "y [m]", "z [m]", "theta [rad]"]
             .iter()
@@ -340,35 +364,77 @@ fn default_scenario_tracks_and_exits_on_time() {
                 max[i], max_all[i], rms[i], rms_all[i]
             );
         }
-        assert!(
-            max[0] < 0.05 && max[2] < 0.05 && max[3] < 0.02,
-            "tracking bound violated: {max:?}"
-        );
-        assert!(max[1] < 0.05, "sway not regulated: {}", max[1]);
-        let (nose, out) = phase_times(&r);
-        println!(
-            "  nose out (lambda < 1 first) {nose:.3} s, fully out (lambda = 0 first) {out:.3} s"
-        );
-        assert!((nose - 0.9).abs() <= 0.1, "nose out at {nose}");
-        assert!((out - 1.8).abs() <= 0.1, "fully out at {out}");
-        // The errors converge: the first samples carry the initial mismatch.
-        let v0 = r.out[0].lyapunov;
-        let v_end = r.out.last().unwrap().lyapunov;
-        assert!(v_end < 1e-3 * v0, "V2 from {v0} to {v_end}");
-        // The roll/yaw regulator keeps the vehicle in the longitudinal plane.
-        let worst_phi_psi =
-            r.x.iter()
-                .map(|x| x[3].abs().max(x[5].abs()))
-                .fold(0.0, f64::max);
-        println!("  max |phi|, |psi| = {worst_phi_psi:.2e} rad");
-        assert!(worst_phi_psi < 0.01);
+        for i in 0..4 {
+            assert!(
+                max[i] < 2.0 * claim.max_after[i],
+                "axis {i}: max after 0.5 s {} vs README {}",
+                max[i],
+                claim.max_after[i]
+            );
+            assert!(
+                rms_all[i] < 2.0 * claim.rms_all[i],
+                "axis {i}: RMS {} vs README {}",
+                rms_all[i],
+                claim.rms_all[i]
+            );
+        }
+        // README: "the attitude holds within 2e-4 rad across all three phases".
+        assert!(max_all[3] < 4e-4, "theta over the run: {}", max_all[3]);
     }
 }
 
-/// Command-filter mode (eq 28) also tracks. Looser bounds than the analytic
-/// law, since α̇₁^f lags α̇₁ by the filter (default ω_n = 200 rad/s, ζ = 1: a lag of 2ζ/ω_n = 10 ms): after
-/// 0.5 s |e_x|, |e_z| < 0.05 m and |e_θ| < 0.02 rad still, and over the whole
-/// run |e_x|, |e_z| < 0.1 m.
+/// The phase timings of figure 5a in the closed loop, both orders: nose out
+/// (first λ < 1) at 0.899 s, fully out (first λ = 0) at 1.801 s, the grid
+/// points README states.
+#[test]
+fn default_scenario_exits_at_0_899_and_1_801_s() {
+    for order in [ObserverOrder::First, ObserverOrder::Second] {
+        let r = simulate(
+            PlantParams::default(),
+            params(order, AlphaDotMode::Analytic),
+            Scheme::GaussSeidel,
+        );
+        let (nose, out) = phase_times(&r);
+        println!(
+            "order {}: nose out (lambda < 1 first) {nose:.3} s, fully out (lambda = 0 first) {out:.3} s",
+            order.code()
+        );
+        assert!((nose - 0.899).abs() < 5e-4, "nose out at {nose}");
+        assert!((out - 1.801).abs() < 5e-4, "fully out at {out}");
+    }
+}
+
+/// The loop converges (V₂ falls by three orders from the initial offset) and
+/// the roll/yaw regulator keeps the vehicle in the longitudinal plane
+/// (docs/controller.md: max |φ|, |ψ| 3.3e-5 rad, order 2 5.2e-6 rad).
+#[test]
+fn default_scenario_converges_and_stays_in_the_plane() {
+    for (order, phi_psi) in [
+        (ObserverOrder::First, 3.3e-5),
+        (ObserverOrder::Second, 5.2e-6),
+    ] {
+        let r = simulate(
+            PlantParams::default(),
+            params(order, AlphaDotMode::Analytic),
+            Scheme::GaussSeidel,
+        );
+        let v0 = r.out[0].lyapunov;
+        let v_end = r.out.last().unwrap().lyapunov;
+        assert!(v_end < 1e-3 * v0, "V2 from {v0} to {v_end}");
+        let worst =
+            r.x.iter()
+                .map(|x| x[3].abs().max(x[5].abs()))
+                .fold(0.0, f64::max);
+        println!("order {}: max |phi|, |psi| = {worst:.2e} rad", order.code());
+        assert!(worst < 2.0 * phi_psi, "{worst}");
+    }
+}
+
+/// Command-filter mode (eq 28) also tracks, with the lag of α̇₁^f behind
+/// α̇₁ (default ω_n = 200 rad/s, ζ = 1: 2ζ/ω_n = 10 ms): docs/controller.md
+/// states e_z 2.3e-2 m max and 1.0e-2 m RMS after 0.5 s; asserted within
+/// twice, and |e_x| < 1 mm, |e_θ| < 4e-4 rad after 0.5 s (measured 0.51 mm,
+/// 1.9e-4 rad).
 #[test]
 fn command_filter_mode_tracks() {
     for order in [ObserverOrder::First, ObserverOrder::Second] {
@@ -383,19 +449,25 @@ fn command_filter_mode_tracks() {
             "command filter, order {}: after 0.5 s max |e| = {:.2e} {:.2e} {:.2e} {:.2e}, rms {:.2e} {:.2e} {:.2e} {:.2e}; whole run max x {:.2e} z {:.2e}",
             order.code(), max[0], max[1], max[2], max[3], rms[0], rms[1], rms[2], rms[3], max_all[0], max_all[2]
         );
-        assert!(max[0] < 0.05 && max[2] < 0.05 && max[3] < 0.02, "{max:?}");
-        assert!(max_all[0] < 0.1 && max_all[2] < 0.1, "{max_all:?}");
+        assert!(max[2] < 4.6e-2 && rms[2] < 2.0e-2, "{max:?} {rms:?}");
+        assert!(max[0] < 1e-3 && max[3] < 4e-4, "{max:?}");
         let v_end = r.out.last().unwrap().lyapunov;
         assert!(v_end < 1e-3 * r.out[0].lyapunov);
     }
 }
 
-/// A Jacobi master gives the plant the control of the previous communication
-/// point (one-step delay). The loop must still track: same bounds as the
-/// Gauss–Seidel run after 0.5 s.
+/// A Jacobi master gives the plant the control it reads before setting the
+/// new state: the controller's output at t_k for the state it predicts from
+/// t_{k−1}. README states the Jacobi tracking after 0.5 s (order 1 / 2):
+/// max |e_x| 0.41 / 0.33 mm, |e_z| 2.86 / 2.81 mm, |e_θ| 1.9e-4 rad, the
+/// Gauss–Seidel figures within 3%; asserted within twice each, phases at
+/// the grid points of the Gauss–Seidel run.
 #[test]
-fn jacobi_one_step_delay_still_tracks() {
-    for order in [ObserverOrder::First, ObserverOrder::Second] {
+fn jacobi_one_step_delay_tracks_like_gauss_seidel() {
+    for (order, claim) in [
+        (ObserverOrder::First, [0.41e-3, 2.86e-3, 1.9e-4]),
+        (ObserverOrder::Second, [0.33e-3, 2.81e-3, 1.9e-4]),
+    ] {
         let r = simulate(
             PlantParams::default(),
             params(order, AlphaDotMode::Analytic),
@@ -406,13 +478,38 @@ fn jacobi_one_step_delay_still_tracks() {
             "Jacobi, order {}: after 0.5 s max |e| = {:.2e} {:.2e} {:.2e} {:.2e}, rms {:.2e} {:.2e} {:.2e} {:.2e}",
             order.code(), max[0], max[1], max[2], max[3], rms[0], rms[1], rms[2], rms[3]
         );
-        assert!(max[0] < 0.05 && max[2] < 0.05 && max[3] < 0.02, "{max:?}");
+        for (i, c) in [(0, claim[0]), (2, claim[1]), (3, claim[2])] {
+            assert!(max[i] < 2.0 * c, "axis {i}: {} vs {c}", max[i]);
+        }
         let (nose, out) = phase_times(&r);
         assert!(
-            (nose - 0.9).abs() <= 0.1 && (out - 1.8).abs() <= 0.1,
+            (nose - 0.899).abs() < 5e-4 && (out - 1.801).abs() < 5e-4,
             "{nose} {out}"
         );
     }
+}
+
+/// Held outputs predict the state from the last sample (docs/controller.md
+/// section 4). Holding the stale state instead
+/// ([`Controller::hold_stale_state_for_test`]), a Jacobi loop tracks the
+/// motion over one step as an error: docs/controller.md states max |e_z|
+/// 12.3 mm, |e_x| 0.87 mm, |e_θ| 5.4e-4 rad after 0.5 s, against 2.86 mm,
+/// 0.41 mm, 1.9e-4 rad with the prediction. Asserted: those figures within
+/// 5% (they justify the design), and at least 3× the predicted loop's e_z.
+#[test]
+fn held_outputs_predict_the_state_a_stale_one_costs_tracking() {
+    let mut stale = Controller::new(params(ObserverOrder::First, AlphaDotMode::Analytic)).unwrap();
+    stale.hold_stale_state_for_test();
+    let r = simulate_with(PlantParams::default(), stale, Scheme::Jacobi);
+    let (max, _) = error_stats(&r, 0.5);
+    println!(
+        "Jacobi, stale state held: after 0.5 s max |e_x| {:.2e} m, |e_z| {:.2e} m, |e_theta| {:.2e} rad",
+        max[0], max[2], max[3]
+    );
+    for (i, doc) in [(0, 0.87e-3), (2, 12.3e-3), (3, 5.4e-4)] {
+        assert!((max[i] / doc - 1.0).abs() < 0.05, "axis {i}: {} vs {doc}", max[i]);
+    }
+    assert!(max[2] > 3.0 * 2.86e-3);
 }
 
 // ---------------------------------------------------------------------------
@@ -472,8 +569,11 @@ fn lyapunov_figures(v: &[f64], vdot: &[f64]) -> (f64, f64) {
     (excess, gap)
 }
 
-const LYAP_DELTA: f64 = 1e-4;
-const LYAP_RATE_TOL: f64 = 0.04;
+/// docs/controller.md: worst excess 3.3e-5, worst rate gap 1.9% (the flipped
+/// sign: 3.6e-4, 5.8%). Bounds: about twice the excess, and a rate gap the
+/// flipped law still exceeds.
+const LYAP_DELTA: f64 = 7e-5;
+const LYAP_RATE_TOL: f64 = 0.038;
 
 #[test]
 fn lyapunov_decreases_without_disturbance() {
@@ -509,15 +609,19 @@ fn lyapunov_property_fails_with_flipped_coupling() {
 // Observer.
 
 /// With d = 0 (synthetic load off) the estimate stays near zero through the
-/// whole exit, the air phase's large commanded accelerations included:
-/// |d̂_X|, |d̂_Y|, |d̂_Z| < 0.1 N and |d̂_M| < 0.05 N·m at every sample, both
-/// orders, at the default force level and at acceleration level. (The naive
-/// "hold x₂, integrate χ" discretization leaves (c h/2)·M a ≈ tens of
-/// newtons here.)
+/// whole exit, the air phase's large commanded accelerations included, both
+/// orders, at the default force level and at acceleration level.
+/// docs/controller.md states max |d̂| order 1 X 0.016 N, Z 0.030 N,
+/// M 0.005 N·m, order 2 X 0.032 N, Z 0.066 N, M 0.011 N·m (Y ≈ 0): asserted
+/// within about twice each, Y below 1e-9 N. (The naive "hold x₂, integrate
+/// χ" discretization leaves (c h/2)·M a ≈ tens of newtons here.)
 #[test]
 fn observer_estimate_stays_near_zero_without_disturbance() {
     for level in [EstimateLevel::Force, EstimateLevel::Acceleration] {
-        for order in [ObserverOrder::First, ObserverOrder::Second] {
+        for (order, bound) in [
+            (ObserverOrder::First, [0.035, 1e-9, 0.065, 0.011]),
+            (ObserverOrder::Second, [0.065, 1e-9, 0.14, 0.023]),
+        ] {
             let mut pp = PlantParams::default();
             pp.synthetic.enabled = false;
             let mut cp = params(order, AlphaDotMode::Analytic);
@@ -538,11 +642,9 @@ fn observer_estimate_stays_near_zero_without_disturbance() {
                 worst[2],
                 worst[3]
             );
-            assert!(
-                worst[0] < 0.1 && worst[1] < 0.1 && worst[2] < 0.1,
-                "{level:?}: {worst:?}"
-            );
-            assert!(worst[3] < 0.05, "{level:?}: {worst:?}");
+            for i in 0..4 {
+                assert!(worst[i] < bound[i], "{level:?} {order:?}: {worst:?}");
+            }
         }
     }
 }
@@ -660,8 +762,15 @@ fn observer_error_matches_theory_and_order_two_beats_three_percent() {
                 ch.name,
                 b.rel_after_settle
             );
+            // README: order 2 after 0.05 s X 1.7%, Y 1.4%, M 1.1%; the
+            // paper's 3% or twice README's figure, whichever is tighter.
+            let readme = match ch.name {
+                "X" => 0.017,
+                "Y" => 0.014,
+                _ => 0.011,
+            };
             assert!(
-                b.rel_after_50ms < 0.03,
+                b.rel_after_50ms < 0.03_f64.min(2.0 * readme),
                 "{} ({level:?}): order 2 relative error from 0.05 s {}",
                 ch.name,
                 b.rel_after_50ms
@@ -697,8 +806,9 @@ fn first_order_relative_error_is_the_lag_formula() {
 }
 
 /// A mismatched nominal model (mass, inertia and hull drag 10% too high):
-/// the observer absorbs the model error and the loop still meets the
-/// tracking bounds after 0.5 s.
+/// the observer absorbs the model error and the loop tracks as with the
+/// exact model (docs/controller.md: e_z 2.8e-3 m after 0.5 s), within twice
+/// the measured errors.
 #[test]
 fn mismatched_nominal_model_still_tracks() {
     for order in [ObserverOrder::First, ObserverOrder::Second] {
@@ -716,7 +826,8 @@ fn mismatched_nominal_model_still_tracks() {
             "mismatched nominal (+10%), order {}: after 0.5 s max |e| = {:.2e} {:.2e} {:.2e} {:.2e}, rms {:.2e} {:.2e} {:.2e} {:.2e}",
             order.code(), max[0], max[1], max[2], max[3], rms[0], rms[1], rms[2], rms[3]
         );
-        assert!(max[0] < 0.05 && max[2] < 0.05 && max[3] < 0.02, "{max:?}");
+        // Measured: e_x 2.6e-4 / 2.9e-4 m, e_z 2.8e-3 m, e_θ 2.0e-4 / 1.7e-4 rad.
+        assert!(max[0] < 6e-4 && max[2] < 5.7e-3 && max[3] < 4e-4, "{max:?}");
     }
 }
 

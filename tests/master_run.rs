@@ -137,6 +137,30 @@ fn jacobi_delays_feedthrough_by_one_step() {
     assert_eq!(summary["scheme"], "jacobi");
 }
 
+/// The master exchanges every connection once in Initialization Mode, in
+/// feedthrough order, so even a Jacobi run's first row sees the sources'
+/// initial outputs: starting at 0.25 s, src.y = sin(π/2) = 1 reaches lag1.u
+/// and lag1.y = x + u = 1 reaches lag2.u before the first step. Without that
+/// exchange both inputs would still hold their start value 0 in the first
+/// row (the rows of `expected`, which starts at sin(0) = 0, cannot tell).
+#[test]
+fn initial_exchange_reaches_every_input_before_the_first_step() {
+    let dir = scratch("init-exchange");
+    let ssp = write_file(&dir, "chain.ssp", &chain_package());
+    let args = ["--scheme", "jacobi", "--start", "0.25", "--stop", "0.5"];
+    let out = uaav_run(&ssp, &dir.join("out"), &args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let table = Table::read(&dir.join("out"));
+    assert_eq!(table.col("time")[0], 0.25);
+    assert!((table.col("src.y")[0] - 1.0).abs() < 1e-15);
+    assert!((table.col("lag1.y")[0] - 1.0).abs() < 1e-15, "lag1.u not exchanged");
+    assert!((table.col("lag2.y")[0] - 1.0).abs() < 1e-15, "lag2.u not exchanged");
+}
+
 #[test]
 fn set_changes_a_parameter() {
     let dir = scratch("set");

@@ -403,6 +403,9 @@ pub struct Controller<N = NominalModel> {
     /// +1: the Lyapunov-consistent coupling −f₁ᵀe₁ (SPEC 8.4). −1 only through
     /// [`Controller::flip_coupling_sign_for_test`].
     coupling_sign: f64,
+    /// Held samples are evaluated for the predicted state (always, but for
+    /// [`Controller::hold_stale_state_for_test`]).
+    predict_held: bool,
 }
 
 impl Controller<NominalModel> {
@@ -436,6 +439,7 @@ impl<N: NominalDynamics> Controller<N> {
             reference,
             committed: None,
             coupling_sign: 1.0,
+            predict_held: true,
         }
     }
 
@@ -468,6 +472,15 @@ impl<N: NominalDynamics> Controller<N> {
     #[doc(hidden)]
     pub fn flip_coupling_sign_for_test(&mut self) {
         self.coupling_sign = -self.coupling_sign;
+    }
+
+    /// Evaluate [`Sample::Held`] samples for the state as given instead of
+    /// the state predicted from the committed sample. Only for the test that
+    /// measures what the prediction is for (docs/controller.md section 4);
+    /// never use it otherwise.
+    #[doc(hidden)]
+    pub fn hold_stale_state_for_test(&mut self) {
+        self.predict_held = false;
     }
 
     /// The control and the other outputs at time `t` for the state
@@ -555,7 +568,7 @@ impl<N: NominalDynamics> Controller<N> {
         // the 4-DOF model, held).
         let mut x = *x;
         let (x1, x2) = match (sample, prev) {
-            (Sample::Held, Some(c)) => {
+            (Sample::Held, Some(c)) if self.predict_held => {
                 let (x1, x2) = c.predict(t);
                 for (i, j) in [(0, 0), (1, 1), (2, 2), (3, 4)] {
                     x[j] = x1[i];

@@ -1,11 +1,19 @@
 """A small FMI 2.0 co-simulation master on fmpy's low-level API, for the
-closed loop of UaavPlant and UaavController (SPEC 5 wiring).
+closed loop of UaavPlant and UaavController (the wiring of README's
+interface tables: plant state and applied tau into the controller, the
+controller's tau into the plant).
 
-Gauss–Seidel: at t_k the plant's outputs go to the controller, whose τ
-(direct feedthrough) is read and given to the plant, then both step.
-Jacobi: every output is read first (the controller's τ is then the one of
-its last committed sample), then every input is set, then both step.
-Communication points are t_k = start + k·h.
+Initialization: start values, fmi2EnterInitializationMode for both, one
+exchange of every connection in feedthrough order (plant outputs into the
+controller, then its tau into the plant), fmi2ExitInitializationMode.
+
+Gauss-Seidel: at t_k the plant's outputs go to the controller, whose tau
+(direct feedthrough) is read and given to the plant, then both step; the
+row is read after the exchange.
+Jacobi: every output is read first (that is the row: the controller's
+outputs are then its outputs at t_k for the inputs of t_{k-1}), then every
+input is set, then both step.
+Communication points are t_k = start + k*h.
 """
 
 from dataclasses import dataclass, field
@@ -17,14 +25,18 @@ from fmpy.fmi2 import FMU2Slave
 STATE = ["eta.x", "eta.y", "eta.z", "eta.phi", "eta.theta", "eta.psi",
          "nu.u", "nu.v", "nu.w", "nu.p", "nu.q", "nu.r"]
 TAU = ["tau.X", "tau.Y", "tau.Z", "tau.K", "tau.M", "tau.N"]
-PLANT_RECORD = STATE + ["height", "immersion"] + ["disturbance." + c for c in "XYZKMN"]
+APPLIED_TAU = ["appliedTau." + c for c in "XYZKMN"]
+# Plant outputs that feed the controller, in the order of the connections.
+PLANT_TO_CONTROLLER = STATE + APPLIED_TAU
+PLANT_RECORD = STATE + ["height", "immersion"] + ["disturbance." + c for c in "XYZKMN"] + APPLIED_TAU
 CONTROLLER_RECORD = TAU + ["disturbanceEstimate." + c for c in "XYZM"] + \
     ["error." + c for c in ("x", "y", "z", "theta")] + \
     ["reference." + c for c in ("x", "y", "z", "theta")] + ["lyapunov"]
+SCHEMES = ("gauss-seidel", "jacobi")
 
 
 class Component:
-    """One FMU instance with name → value-reference lookup."""
+    """One FMU instance with name -> value-reference lookup."""
 
     def __init__(self, path, name):
         self.md = read_model_description(str(path))
@@ -41,6 +53,8 @@ class Component:
 
     def set_start(self, values):
         for name, value in values.items():
+            if name not in self.types:
+                raise KeyError(f"{self.md.modelName} has no variable {name}")
             kind = self.types[name]
             if kind == "Real":
                 self.fmu.setReal([self.vr[name]], [float(value)])
@@ -65,21 +79,24 @@ class Result:
 
 def run(plant_fmu, controller_fmu, scheme="gauss-seidel", stop=2.5, step=1e-3,
         plant_start=None, controller_start=None) -> Result:
+    if scheme not in SCHEMES:
+        raise ValueError(f"scheme must be one of {SCHEMES}, not {scheme!r}")
     plant = Component(plant_fmu, "plant")
     ctrl = Component(controller_fmu, "controller")
     try:
         plant.set_start(plant_start or {})
         ctrl.set_start(controller_start or {})
+        y_vr, x_vr = plant.refs(PLANT_TO_CONTROLLER), ctrl.refs(PLANT_TO_CONTROLLER)
+        tau_out, tau_in = ctrl.refs(TAU), plant.refs(TAU)
         for c in (plant, ctrl):
             c.fmu.setupExperiment(startTime=0.0, stopTime=stop)
             c.fmu.enterInitializationMode()
-        # Initial exchange: the controller sees the plant's initial state.
-        y_vr, x_vr = plant.refs(STATE), ctrl.refs(STATE)
+        # Initial exchange, in feedthrough order.
         ctrl.fmu.setReal(x_vr, plant.fmu.getReal(y_vr))
+        plant.fmu.setReal(tau_in, ctrl.fmu.getReal(tau_out))
         for c in (plant, ctrl):
             c.fmu.exitInitializationMode()
 
-        tau_out, tau_in = ctrl.refs(TAU), plant.refs(TAU)
         prec, crec = plant.refs(PLANT_RECORD), ctrl.refs(CONTROLLER_RECORD)
         n = int(round(stop / step))
         times = np.arange(n + 1) * step
@@ -87,18 +104,18 @@ def run(plant_fmu, controller_fmu, scheme="gauss-seidel", stop=2.5, step=1e-3,
         crow = np.empty((n + 1, len(crec)))
         for k in range(n + 1):
             t = k * step
-            y = plant.fmu.getReal(y_vr)
             if scheme == "gauss-seidel":
-                ctrl.fmu.setReal(x_vr, y)
-                tau = ctrl.fmu.getReal(tau_out)
-            elif scheme == "jacobi":
-                tau = ctrl.fmu.getReal(tau_out)
-                ctrl.fmu.setReal(x_vr, y)
+                ctrl.fmu.setReal(x_vr, plant.fmu.getReal(y_vr))
+                plant.fmu.setReal(tau_in, ctrl.fmu.getReal(tau_out))
+                prow[k] = plant.fmu.getReal(prec)
+                crow[k] = ctrl.fmu.getReal(crec)
             else:
-                raise ValueError(scheme)
-            plant.fmu.setReal(tau_in, tau)
-            prow[k] = plant.fmu.getReal(prec)
-            crow[k] = ctrl.fmu.getReal(crec) if scheme == "gauss-seidel" else [*tau, *ctrl.fmu.getReal(crec[6:])]
+                prow[k] = plant.fmu.getReal(prec)
+                crow[k] = ctrl.fmu.getReal(crec)
+                y = plant.fmu.getReal(y_vr)
+                tau = ctrl.fmu.getReal(tau_out)
+                ctrl.fmu.setReal(x_vr, y)
+                plant.fmu.setReal(tau_in, tau)
             if k == n:
                 break
             plant.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)

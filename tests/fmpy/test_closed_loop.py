@@ -63,34 +63,49 @@ def relative_errors(res):
 
 
 def test_gauss_seidel_master_reproduces_the_monolithic_run(gs1):
+    """The FMI loop against the same loop without FMI (examples/closed_loop.rs):
+    the same numbers over the whole run (README: 2e-15), asserted to 1e-9."""
     mono = monolithic(1)
     assert np.allclose(mono["time"], gs1.time, atol=1e-12)
-    diffs = {n: abs(mono[n][-1] - gs1.plant[n][-1]) for n in master.STATE}
-    print("state difference at 2.5 s:", {n: f"{d:.2e}" for n, d in diffs.items()})
-    for n in ["eta.x", "eta.y", "eta.z"]:
-        assert diffs[n] < 1e-6, (n, diffs[n])
-    assert max(diffs.values()) < 1e-6
+    diffs = {n: float(np.max(np.abs(mono[n] - gs1.plant[n]))) for n in master.STATE}
+    print("state difference over the run:", {n: f"{d:.2e}" for n, d in diffs.items()})
+    assert max(diffs.values()) < 1e-9
 
 
 def test_phase_timings_match_the_paper(gs1):
     nose, out = phase_times(gs1)
     print(f"nose out at {nose:.3f} s, fully out at {out:.3f} s")
-    assert abs(nose - 0.9) <= 0.1
-    assert abs(out - 1.8) <= 0.1
+    # README: 0.899 s and 1.801 s, grid points of the 1 ms step.
+    assert abs(nose - 0.899) < 5e-4
+    assert abs(out - 1.801) < 5e-4
     phase = gs1.plant["immersion"]
     assert phase[0] == 1.0 and phase[-1] == 0.0
+
+
+# README's max |e| after 0.5 s, order 1 / order 2: e_x 0.40 / 0.33 mm,
+# e_z 2.9 / 2.8 mm, e_theta 1.8e-4 rad; Jacobi 0.41 / 0.33 mm, 2.86 / 2.81 mm,
+# 1.9e-4 rad. Bounds: about twice each; e_y (docs/controller.md: 8.6e-5 m,
+# order 2 8.8e-6 m) and roll and yaw (3.3e-5 rad) likewise.
+TRACKING = {
+    "gs1": {"x": 0.8e-3, "y": 1.8e-4, "z": 5.8e-3, "theta": 3.7e-4},
+    "gs2": {"x": 0.66e-3, "y": 1.8e-5, "z": 5.7e-3, "theta": 3.7e-4},
+    "jacobi": {"x": 0.82e-3, "y": 1.9e-4, "z": 5.8e-3, "theta": 3.8e-4},
+}
 
 
 @pytest.mark.parametrize("name", ["gs1", "gs2", "jacobi"])
 def test_tracking_after_half_a_second(name, request):
     res = request.getfixturevalue(name)
     after = res.time >= 0.5
-    e = {c: np.max(np.abs(res.controller["error." + c][after])) for c in ("x", "y", "z", "theta")}
+    e = {c: float(np.max(np.abs(res.plant["eta." + c] - res.controller["reference." + c])[after]))
+         for c in ("x", "y", "z", "theta")}
     print(name, "max |e| after 0.5 s:", {c: f"{v:.2e}" for c, v in e.items()})
-    assert e["x"] < 0.05 and e["z"] < 0.05 and e["theta"] < 0.02
-    assert e["y"] < 0.05
+    for c, bound in TRACKING[name].items():
+        assert e[c] < bound, (c, e[c], bound)
     # Roll and yaw stay in the longitudinal plane.
-    assert np.max(np.abs(res.plant["eta.phi"])) < 0.02 and np.max(np.abs(res.plant["eta.psi"])) < 0.02
+    worst = max(np.max(np.abs(res.plant["eta.phi"])), np.max(np.abs(res.plant["eta.psi"])))
+    print(name, f"max |phi|, |psi| {worst:.1e} rad")
+    assert worst < 7e-5
 
 
 def test_observer_errors_per_channel(gs1, gs2):
@@ -98,16 +113,23 @@ def test_observer_errors_per_channel(gs1, gs2):
     print("relative observer error (t >= 0.05 s):")
     for c in CHANNELS:
         print(f"  {c}: order 1 {100 * r1[c]:.2f} %, order 2 {100 * r2[c]:.2f} %")
-    for c in ["X", "Y", "M"]:
-        # The paper's first-order NDO cannot beat its lag (~10% on X, Y at c = 50).
-        assert 0.03 < r1[c] < 0.2, (c, r1[c])
+    # The paper's first-order NDO sits at its lag (README 11.4, 11.6, 6.1 %),
+    # order 2 below 3 % (README 1.7, 1.4, 1.1 %) and at least 5x better.
+    for c, bound in {"X": 0.15, "Y": 0.17, "M": 0.10}.items():
+        assert 0.03 < r1[c] < bound, (c, r1[c])
         assert r2[c] < 0.03, (c, r2[c])
         assert r2[c] < r1[c] / 5, (c, r1[c], r2[c])
 
 
-def test_control_signals_are_bounded_and_settle(gs1):
-    tau = np.array([gs1.controller[n] for n in master.TAU])
-    assert np.all(np.isfinite(tau))
-    peak = np.max(np.abs(tau), axis=1)
-    print("max |tau|:", dict(zip(master.TAU, np.round(peak, 1))))
-    assert np.all(peak < 1e5)
+def test_control_peaks_are_the_readme_values(gs1, gs2):
+    """README: max |tau| X, Y, Z, M = 667 N, 3.1 N, 1280 N, 212 N.m with order 1,
+    667 N, 3.0 N, 1280 N, 212 N.m with order 2; asserted within twice each,
+    and X, Z, M of the two orders equal within 0.1 % (measured 0.01 %)."""
+    names = ["tau.X", "tau.Y", "tau.Z", "tau.M"]
+    peak = {o: np.array([np.max(np.abs(r.controller[n])) for n in names]) for o, r in ((1, gs1), (2, gs2))}
+    print("max |tau|:", dict(zip(names, np.round(peak[1], 1))), "order 2:", dict(zip(names, np.round(peak[2], 1))))
+    assert np.all(np.isfinite(peak[1]))
+    assert np.all(peak[1] < 2 * np.array([667.0, 3.1, 1280.0, 212.0]))
+    assert np.all(peak[2] < 2 * np.array([667.0, 3.0, 1280.0, 212.0]))
+    same = [0, 2, 3]
+    assert np.all(np.abs(peak[2] - peak[1])[same] <= 1e-3 * peak[1][same])

@@ -1,6 +1,7 @@
 """The main job, `uaav paper`, end to end: it writes the results, a summary
 with the paper's numbers and every figure, for each scenario."""
 
+import csv
 import json
 import subprocess
 import tempfile
@@ -10,6 +11,13 @@ import pytest
 
 from conftest import ROOT, target_dir
 
+# README "Reproducing the paper": nose out, fully out (s), and max |e_x|,
+# |e_z| (m), |e_theta| (rad) after 0.5 s with the paper's observer.
+SCENARIO_CLAIMS = {
+    "default": (0.899, 1.801, (0.40e-3, 2.9e-3, 1.8e-4)),
+    "physical": (0.862, 1.821, (8.4e-3, 2.9e-3, 4.4e-3)),
+    "mismatch": (0.899, 1.801, (0.23e-3, 3.2e-3, 2.2e-4)),
+}
 FIGURES = ["trajectory_3d.png", "tracking_xyh.png", "tracking_theta.png", "observer_X.png",
            "observer_Y.png", "observer_Z.png", "observer_M.png", "control.png"]
 
@@ -36,14 +44,47 @@ def test_paper_job_writes_results_summary_and_figures(scenario):
         assert "relative_error" in s["observer"][c] and "settle_time_s" in s["observer"][c]
     for a in ["x", "y", "z", "theta"]:
         assert {"rms", "max_abs"} <= set(s["tracking"][a])
-    # Every scenario crosses the surface on the paper's schedule and tracks.
-    assert abs(s["nose_out_s"] - 0.9) <= 0.1 and abs(s["fully_out_s"] - 1.8) <= 0.1
-    assert s["tracking"]["z"]["max_abs_after"] < 0.05 and s["tracking"]["theta"]["max_abs_after"] < 0.02
+    # Every scenario crosses the surface at README's times (grid points of
+    # the 1 ms step) and tracks within twice README's max |e| after 0.5 s.
+    nose, out, track = SCENARIO_CLAIMS[scenario]
+    assert abs(s["nose_out_s"] - nose) < 5e-4 and abs(s["fully_out_s"] - out) < 5e-4
+    for axis, claim in zip(["x", "z", "theta"], track):
+        assert s["tracking"][axis]["max_abs_after"] < 2 * claim, (axis, s["tracking"][axis])
 
 
 def test_default_scenario_reproduces_the_paper_numbers():
-    _, s = paper("default")
-    for c in "XYM":
-        assert s["order2"]["observer"][c]["relative_error"] < 0.03, c
-        assert s["observer"][c]["relative_error"] > 0.03, c
-    assert np.isfinite([s["max_abs_tau"][c] for c in "XYZM"]).all()
+    """README's table of the default scenario, each number within twice (or
+    the paper's 3 % for order 2's observer, or one grid step for times)."""
+    out, s = paper("default")
+    o1, o2 = s["observer"], s["order2"]["observer"]
+    # Relative observer error: order 1 11.4, 11.6, 6.1 % (its lag, >= 3 %),
+    # order 2 1.7, 1.4, 1.1 %; Z 61 % and 110 % (reported, guarded).
+    for c, readme in {"X": 0.017, "Y": 0.014, "M": 0.011}.items():
+        assert o2[c]["relative_error"] < min(0.03, 2 * readme), c
+    for c, readme in {"X": 0.114, "Y": 0.116, "M": 0.061}.items():
+        assert 0.03 < o1[c]["relative_error"] < min({"X": 0.15, "Y": 0.17, "M": 0.10}[c], 2 * readme), c
+    assert o1["Z"]["relative_error"] < 1.22 and o2["Z"]["relative_error"] < 2.2
+    # Settle time (3 % band): order 1 never, 2.47 s, 2.36 s; order 2 0.031 s,
+    # 0.010 s, 0.001 s.
+    assert o1["X"]["settle_time_s"] is None
+    assert 2.4 < o1["Y"]["settle_time_s"] < 2.5 and 2.3 < o1["M"]["settle_time_s"] < 2.42
+    assert o2["X"]["settle_time_s"] <= 0.062 and o2["Y"]["settle_time_s"] <= 0.02
+    assert o2["M"]["settle_time_s"] <= 0.002
+    # Tracking after 0.5 s: 0.40 / 0.33 mm, 2.9 / 2.8 mm, 1.8e-4 rad; RMS over
+    # the run 1.1 mm, 7.0 mm, 5.6e-5 / 5.0e-5 rad.
+    for summary, after, rms in [(s, (0.40e-3, 2.9e-3, 1.8e-4), (1.1e-3, 7.0e-3, 5.6e-5)),
+                                (s["order2"], (0.33e-3, 2.8e-3, 1.8e-4), (1.1e-3, 7.0e-3, 5.0e-5))]:
+        for axis, a, r in zip(["x", "z", "theta"], after, rms):
+            assert summary["tracking"][axis]["max_abs_after"] < 2 * a, axis
+            assert summary["tracking"][axis]["rms"] < 2 * r, axis
+    # max |tau| X, Y, Z, M: 667 N, 3.1 N (order 2: 3.0 N), 1280 N, 212 N.m.
+    for summary, y in [(s, 3.1), (s["order2"], 3.0)]:
+        tau = summary["max_abs_tau"]
+        assert np.isfinite([tau[c] for c in "XYZM"]).all()
+        for c, readme in {"X": 667.0, "Y": y, "Z": 1280.0, "M": 212.0}.items():
+            assert tau[c] < 2 * readme, (c, tau[c])
+    # README: the climb goes from 2 m depth to 6.7 m height.
+    with open(f"{out}/results.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert float(rows[0]["plant.height"]) == -2.0
+    assert abs(float(rows[-1]["plant.height"]) - 6.7) < 0.05

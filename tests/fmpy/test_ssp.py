@@ -1,19 +1,19 @@
-"""The shipped closed loop, target/fmu/UaavClosedLoop.ssp, in three other
+"""The shipped closed loop, target/fmu/UaavClosedLoop.ssp, in two other
 masters, each against the project's own master (`uaav run`):
 
 - fmpy's SSP runner (`simulate_ssp`): a Jacobi-type scheme whose row k is
   the state after k + 1 exchanges, that ignores ParameterBindings (the
   package has none) and sets every connector to 0.0 before the first step
   (fmpy 0.3.32, ssp/simulation.py), so its first step drives the controller
-  with an all-zero state (about -5 kN of surge command for one step).
+  with an all-zero state (-5.4 kN of surge command, decaying with the
+  observer's 1/c).
   Compared with `uaav run --scheme jacobi`: the difference is that initial
   kick, which the closed loop damps out (asserted as a decaying bound).
 - a single container FMU made from the SSP by fmu-manipulation-toolbox's
   `fmucontainer` (sequential mode: the plant's outputs reach the
   controller before it steps, a Gauss-Seidel order), run by `simulate_fmu`.
   Compared with `uaav run --scheme gauss-seidel`.
-- the Python Gauss-Seidel master of master.py. Compared with
-  `uaav run --scheme gauss-seidel`.
+(master.py against `uaav run`, both orders, is in test_any_master.py.)
 """
 
 import csv
@@ -67,10 +67,12 @@ def test_the_package_holds_both_fmus_and_every_connection():
     names = zipfile.ZipFile(SSP).namelist()
     assert {"SystemStructure.ssd", "resources/UaavPlant.fmu", "resources/UaavController.fmu"} <= set(names)
     ssd = zipfile.ZipFile(SSP).read("SystemStructure.ssd").decode()
-    for v in master.STATE:
+    for v in master.PLANT_TO_CONTROLLER:
         assert f'startElement="plant" startConnector="{v}" endElement="controller" endConnector="{v}"' in ssd
     for v in master.TAU:
         assert f'startElement="controller" startConnector="{v}" endElement="plant" endConnector="{v}"' in ssd
+    # README: the 24 connections of the interface, nothing else.
+    assert ssd.count("<ssd:Connection ") == 24
 
 
 def test_the_ssd_is_valid_ssp_1_0():
@@ -86,14 +88,30 @@ def test_the_ssd_is_valid_ssp_1_0():
 def test_fmpy_simulate_ssp_agrees_with_uaav_run_jacobi(jacobi):
     res = simulate_ssp(str(SSP), stop_time=2.5, step_size=1e-3)
     t = res["time"]
-    # fmpy's zero-initialised connectors: its first control is computed for
-    # an all-zero state, ours for the plant's initial state.
-    assert res["controller.tau.X"][1] < -1000 < jacobi["controller.tau.X"][2]
-    bounds = {0.5: 5e-2, 1.0: 1e-3, 1.5: 1e-5, 2.0: 1e-7}
+    # README's numbers, each bound about twice the measured difference:
+    # 1.6e-2 m after 0.5 s, 2.0e-4 after 1 s, 1.6e-6 after 1.5 s, 1.1e-8 after 2 s.
+    bounds = {0.5: 3.2e-2, 1.0: 4e-4, 1.5: 3.2e-6, 2.0: 2.2e-8}
     for after, bound in bounds.items():
         diffs = {n: max_difference(t, res["plant." + n], jacobi, n, shift=1e-3, after=after) for n in POSITION}
         print(f"simulate_ssp vs uaav run --scheme jacobi, t >= {after} s:", {k: f"{v:.1e}" for k, v in diffs.items()})
         assert max(diffs.values()) < bound, (after, diffs)
+
+
+def test_fmpy_simulate_ssp_start_up_kick_is_what_readme_says(jacobi):
+    """fmpy's zero-initialised connectors: the controller's first sample is
+    an all-zero state, its first measurement the jump to the real one. README:
+    -5.4 kN of surge command at 2 ms, more than 1 kN off `uaav run --scheme
+    jacobi` until 0.07 s, more than 10 N until 0.45 s."""
+    res = simulate_ssp(str(SSP), stop_time=2.5, step_size=1e-3)
+    tau = res["controller.tau.X"]
+    print("simulate_ssp tau.X, first rows:", np.round(tau[:4], 1))
+    assert -5600 < tau[1] < -5200 and jacobi["controller.tau.X"][2] > 0
+    # Row k of simulate_ssp is row k + 1 of uaav run.
+    n = len(tau) - 1
+    gap = np.abs(tau[:n] - jacobi["controller.tau.X"][1:n + 1])
+    last = {thr: float(res["time"][np.nonzero(gap > thr)[0][-1]] + 1e-3) for thr in (1000.0, 10.0)}
+    print("last time the kick exceeds 1 kN, 10 N:", last)
+    assert 0.05 < last[1000.0] < 0.09 and 0.35 < last[10.0] < 0.55
 
 
 def test_container_fmu_agrees_with_uaav_run_gauss_seidel(gauss_seidel):
@@ -109,11 +127,5 @@ def test_container_fmu_agrees_with_uaav_run_gauss_seidel(gauss_seidel):
     t = res["time"]
     diffs = {n: max_difference(t, res["uaavplant." + n], gauss_seidel, n) for n in POSITION}
     print("container FMU vs uaav run --scheme gauss-seidel:", {k: f"{v:.2e}" for k, v in diffs.items()})
-    assert max(diffs.values()) < 1e-3
-
-
-def test_python_gauss_seidel_master_agrees_with_uaav_run(gauss_seidel, plant_fmu, controller_fmu):
-    res = master.run(plant_fmu, controller_fmu, "gauss-seidel")
-    diffs = {n: max_difference(res.time, res.plant[n], gauss_seidel, n) for n in master.STATE}
-    print("master.py vs uaav run --scheme gauss-seidel:", max(diffs.values()))
-    assert max(diffs.values()) < 1e-9
+    # README: 1.05e-5 m over the run.
+    assert max(diffs.values()) < 2.5e-5

@@ -3,7 +3,7 @@
 
 use fmi2_export::driver::{FmuState, Slave};
 use fmi2_export::fmi2::{fmi2Status_fmi2Error as ERROR, fmi2Status_fmi2OK as OK};
-use uaav::interface::STATE;
+use uaav::interface::{APPLIED_TAU, STATE, TAU};
 use uaav_plant::{UaavPlant, FMI2_FUNCTIONS};
 
 const H: f64 = 1e-3;
@@ -253,4 +253,52 @@ fn a_step_of_10_ms_ends_where_ten_steps_of_1_ms_end() {
             STATE[i]
         );
     }
+}
+
+/// `appliedTau.*` is the τ held over the step that ended at the current
+/// communication point: zero (its start value) before the first step, not
+/// the input set for the next step, and exactly the input of the step just
+/// taken afterwards.
+#[test]
+fn applied_tau_is_the_tau_held_over_the_last_step() {
+    let tau_vrs: Vec<u32> = TAU.iter().map(|n| vr(n)).collect();
+    let applied_vrs: Vec<u32> = APPLIED_TAU.iter().map(|n| vr(n)).collect();
+    let read = |s: &mut Slave<'_>| {
+        let mut out = [0.0; 6];
+        assert_eq!(s.get_real(&applied_vrs, &mut out), OK);
+        out
+    };
+    let mut s = started("applied");
+    assert_eq!(read(&mut s), [0.0; 6]);
+    let mut t = 0.0;
+    let mut held = [0.0; 6];
+    for k in 0..5 {
+        let tau = [100.0 + k as f64, -2.0, 30.0, 0.5, -10.0 * k as f64, 0.25];
+        assert_eq!(s.set_real(&tau_vrs, &tau), OK);
+        // Setting the input for the next step does not change the report
+        // of the last one.
+        assert_eq!(read(&mut s), held, "before step {k}");
+        assert_eq!(s.do_step(t, H), OK);
+        assert_eq!(read(&mut s), tau, "after step {k}");
+        held = tau;
+        t += H;
+    }
+}
+
+/// A tunable parameter changed at a communication point re-evaluates the
+/// outputs there: `disturbance.X` follows `synthetic.scale` at once.
+#[test]
+fn a_tunable_parameter_change_updates_the_disturbance_output_at_once() {
+    let mut s = started("retune");
+    assert_eq!(s.do_step(0.0, 0.1), OK);
+    let d = s.real(vr("disturbance.X"));
+    // eq 30 at t = 0.1: X = 5 sin(0.2π) + 2.5 cos(0.1π).
+    let pi = std::f64::consts::PI;
+    let expected = 5.0 * (0.2 * pi).sin() + 2.5 * (0.1 * pi).cos();
+    assert!((d - expected).abs() < 1e-12, "{d} vs {expected}");
+    assert_eq!(s.set_real(&[vr("synthetic.scale")], &[2.0]), OK);
+    let doubled = s.real(vr("disturbance.X"));
+    assert!((doubled - 2.0 * expected).abs() < 1e-12, "{doubled}");
+    assert_eq!(s.set_boolean(&[vr("synthetic.enabled")], &[0]), OK);
+    assert_eq!(s.real(vr("disturbance.X")), 0.0);
 }
