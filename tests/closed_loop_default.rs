@@ -507,7 +507,11 @@ fn held_outputs_predict_the_state_a_stale_one_costs_tracking() {
         max[0], max[2], max[3]
     );
     for (i, doc) in [(0, 0.87e-3), (2, 12.3e-3), (3, 5.4e-4)] {
-        assert!((max[i] / doc - 1.0).abs() < 0.05, "axis {i}: {} vs {doc}", max[i]);
+        assert!(
+            (max[i] / doc - 1.0).abs() < 0.05,
+            "axis {i}: {} vs {doc}",
+            max[i]
+        );
     }
     assert!(max[2] > 3.0 * 2.86e-3);
 }

@@ -267,3 +267,21 @@ fn wave_pressure_continuous_at_mean_surface() {
     let total = RHO * G * (-zeta) + w.dynamic_pressure(x, y, -zeta, t_crest, RHO);
     assert!(total.abs() < 1e-9, "{total}");
 }
+
+/// README: "The Z load of eq 30 peaks at 0.06 N" (over the default run,
+/// t ∈ [0, 2.5] s, sampled every 0.1 ms).
+#[test]
+fn eq30_z_load_peaks_at_0_06_n() {
+    let n = 25_000;
+    let (t_peak, z_peak) = (0..=n)
+        .map(|i| {
+            let t = 2.5 * i as f64 / n as f64;
+            (t, eq30(t, 1.0)[2].abs())
+        })
+        .fold((0.0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
+    println!("max |Z| of eq 30 over [0, 2.5] s: {z_peak:.6} N at t = {t_peak:.4} s");
+    assert!(
+        (0.058..=0.061).contains(&z_peak),
+        "max |Z| = {z_peak:.6} N, documented 0.06 N"
+    );
+}

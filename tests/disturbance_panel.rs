@@ -6,6 +6,7 @@
 //! `-- --ignored --nocapture fk_cost`).
 use nalgebra::{Complex, Matrix3, Vector3, Vector6};
 use std::f64::consts::PI;
+use std::sync::OnceLock;
 use uaav::physics::disturbance::panel::{
     PanelMesh, SurfaceSpec, RECOMMENDED_N_AROUND, RECOMMENDED_N_AXIAL, RECOMMENDED_N_SPAN,
 };
@@ -229,13 +230,60 @@ fn cylinder_closed_form(
     Vector6::new(fx, 0.0, fz, 0.0, my, 0.0)
 }
 
+/// The closed-form case of `docs/disturbances.md` (fully submerged hull-only
+/// cylinder in a short head wave) at the table's five meshes, computed once
+/// per test binary: (closed form, [(n_axial, n_around, FK load)]).
+type ClosedFormLevels = (Vector6<f64>, Vec<(usize, usize, Vector6<f64>)>);
+
+fn closed_form_levels() -> &'static ClosedFormLevels {
+    static LEVELS: OnceLock<ClosedFormLevels> = OnceLock::new();
+    LEVELS.get_or_init(|| {
+        // Short wave (λ = 1.71 m < hull length 2.48 m, kR = 0.22): strong axial
+        // and cross-section variation of the pressure.
+        let w = wave(0.1, 6.0, 0.0);
+        let (x_c, z_c, t) = (0.37, 0.5, 0.3);
+        let exact = cylinder_closed_form(&w, 0.06, 1.80, 0.68, x_c, z_c, t);
+        let levels = [(16, 8), (32, 16), (64, 32), (128, 64), (256, 128)]
+            .iter()
+            .map(|&(na, nr)| {
+                let mut s = spec(na, nr, 1);
+                s.wing_span = 0.0; // hull only
+                let f = PanelMesh::new(&s).froude_krylov(
+                    &w,
+                    &Vector3::new(x_c, 0.0, z_c),
+                    &Matrix3::identity(),
+                    t,
+                    RHO,
+                );
+                (na, nr, f)
+            })
+            .collect();
+        (exact, levels)
+    })
+}
+
+/// Relative error of component `j` (0 = X, 2 = Z, 4 = M) of the closed-form
+/// case at the mesh (na, nr).
+fn closed_form_error(na: usize, nr: usize, j: usize) -> f64 {
+    let (exact, levels) = closed_form_levels();
+    let f = levels
+        .iter()
+        .find(|l| l.0 == na && l.1 == nr)
+        .expect("mesh in the table")
+        .2;
+    let e = (f[j] - exact[j]).abs() / exact[j].abs();
+    println!(
+        "closed form, {na}/{nr} mesh, component {}: {:.6} vs {:.6}, relative error {e:.3e}",
+        ["X", "Y", "Z", "K", "M", "N"][j],
+        f[j],
+        exact[j]
+    );
+    e
+}
+
 #[test]
 fn fk_matches_closed_form_for_submerged_cylinder() {
-    // Short wave (λ = 1.71 m < hull length 2.48 m, kR = 0.22): strong axial
-    // and cross-section variation of the pressure.
-    let w = wave(0.1, 6.0, 0.0);
-    let (x_c, z_c, t) = (0.37, 0.5, 0.3);
-    let exact = cylinder_closed_form(&w, 0.06, 1.80, 0.68, x_c, z_c, t);
+    let (exact, levels) = closed_form_levels();
     println!(
         "closed form: X = {:.6} N, Z = {:.6} N, M = {:.6} N·m",
         exact[0], exact[2], exact[4]
@@ -244,18 +292,7 @@ fn fk_matches_closed_form_for_submerged_cylinder() {
         "{:>8} {:>8} {:>12} {:>12} {:>12} {:>10} {:>10} {:>10}",
         "n_axial", "n_around", "X", "Z", "M", "err X", "err Z", "err M"
     );
-    let mut last = Vector6::zeros();
-    for &(na, nr) in &[(16, 8), (32, 16), (64, 32), (128, 64), (256, 128)] {
-        let mut s = spec(na, nr, 1);
-        s.wing_span = 0.0; // hull only
-        let m = PanelMesh::new(&s);
-        let f = m.froude_krylov(
-            &w,
-            &Vector3::new(x_c, 0.0, z_c),
-            &Matrix3::identity(),
-            t,
-            RHO,
-        );
+    for &(na, nr, f) in levels {
         let e = |j: usize| (f[j] - exact[j]).abs() / exact[j].abs();
         println!(
             "{na:>8} {nr:>8} {:>12.6} {:>12.6} {:>12.6} {:>10.2e} {:>10.2e} {:>10.2e}",
@@ -266,8 +303,8 @@ fn fk_matches_closed_form_for_submerged_cylinder() {
             e(2),
             e(4)
         );
-        last = f;
     }
+    let last = levels.last().unwrap().2;
     // Y, K, N vanish by symmetry up to the triangulation's diagonal choice.
     for j in [1, 3, 5] {
         assert!(
@@ -287,8 +324,52 @@ fn fk_matches_closed_form_for_submerged_cylinder() {
     }
 }
 
+/// docs/disturbances.md: closed form, finest mesh 256/128, error X 6.6e-6.
 #[test]
-fn fk_matches_mean_value_for_beam_wave() {
+fn fk_closed_form_finest_mesh_error_x_is_about_6_6e_6() {
+    let e = closed_form_error(256, 128, 0);
+    assert!(e < 1.3e-5, "relative error {e:.3e}, documented 6.6e-6");
+}
+
+/// docs/disturbances.md: closed form, finest mesh 256/128, error Z 1.0e-4.
+#[test]
+fn fk_closed_form_finest_mesh_error_z_is_about_1_0e_4() {
+    let e = closed_form_error(256, 128, 2);
+    assert!(e < 2e-4, "relative error {e:.3e}, documented 1.0e-4");
+}
+
+/// docs/disturbances.md: closed form, finest mesh 256/128, error M 1.1e-4.
+#[test]
+fn fk_closed_form_finest_mesh_error_m_is_about_1_1e_4() {
+    let e = closed_form_error(256, 128, 4);
+    assert!(e < 2.2e-4, "relative error {e:.3e}, documented 1.1e-4");
+}
+
+/// docs/disturbances.md: closed form, the default hull mesh 32/16, error X 3.9e-4.
+#[test]
+fn fk_closed_form_32_16_mesh_error_x_is_about_3_9e_4() {
+    let e = closed_form_error(32, 16, 0);
+    assert!(e < 8e-4, "relative error {e:.3e}, documented 3.9e-4");
+}
+
+/// docs/disturbances.md: closed form, the default hull mesh 32/16, error Z 6.6e-3.
+#[test]
+fn fk_closed_form_32_16_mesh_error_z_is_about_6_6e_3() {
+    let e = closed_form_error(32, 16, 2);
+    assert!(e < 1.3e-2, "relative error {e:.3e}, documented 6.6e-3");
+}
+
+/// docs/disturbances.md: closed form, the default hull mesh 32/16, error M 6.7e-3.
+#[test]
+fn fk_closed_form_32_16_mesh_error_m_is_about_6_7e_3() {
+    let e = closed_form_error(32, 16, 4);
+    assert!(e < 1.3e-2, "relative error {e:.3e}, documented 6.7e-3");
+}
+
+/// docs/disturbances.md: the beam wave matches its mean-value closed form
+/// "to 7 digits" (Y = −21.337938 N, Z = 10.647642 N).
+#[test]
+fn fk_beam_wave_matches_mean_value_to_7_digits() {
     // β = 90°: p ∝ e^{−kz} cos(ωt − ky) is harmonic in the cross-section, so
     // −∫∇p dV = −πR² L ∇p(axis) exactly (mean-value property).
     let w = wave(0.1, 6.0, PI / 2.0);
@@ -301,12 +382,16 @@ fn fk_matches_mean_value_for_beam_wave() {
     let mut s = spec(32, 128, 1);
     s.wing_span = 0.0;
     let f = PanelMesh::new(&s).froude_krylov(&w, &pos, &Matrix3::identity(), t, RHO);
+    let (ey, ez) = (
+        (f[1] - exact.y).abs() / exact.y.abs(),
+        (f[2] - exact.z).abs() / exact.z.abs(),
+    );
     println!(
-        "beam wave: Y = {:.6} (exact {:.6}), Z = {:.6} (exact {:.6})",
+        "beam wave: Y = {:.6} (exact {:.6}), Z = {:.6} (exact {:.6}); relative errors {ey:.2e}, {ez:.2e}",
         f[1], exact.y, f[2], exact.z
     );
-    assert!((f[1] - exact.y).abs() < 1e-3 * exact.y.abs());
-    assert!((f[2] - exact.z).abs() < 1e-3 * exact.z.abs());
+    assert!(ey < 1e-6, "Y relative error {ey:.2e}");
+    assert!(ez < 1e-6, "Z relative error {ez:.2e}");
 }
 
 // ---- convergence and continuity with the default geometry --------------------
@@ -322,32 +407,75 @@ fn crossing_case() -> (AiryWave, Vector3<f64>, Matrix3<f64>, f64) {
     )
 }
 
+/// Mesh levels of the convergence table of `docs/disturbances.md`.
+const LEVELS: [(usize, usize, usize); 7] = [
+    (12, 6, 3),
+    (24, 12, 6),
+    (32, 16, 8),
+    (48, 24, 12),
+    (96, 48, 24),
+    (192, 96, 48),
+    (384, 192, 96),
+];
+
+/// (panel count, FK load) at each of [`LEVELS`] for the crossing case,
+/// computed once per test binary.
+fn convergence_levels() -> &'static Vec<(usize, Vector6<f64>)> {
+    static RES: OnceLock<Vec<(usize, Vector6<f64>)>> = OnceLock::new();
+    RES.get_or_init(|| {
+        let (w, pos, r, t) = crossing_case();
+        LEVELS
+            .iter()
+            .map(|&(na, nr, ns)| {
+                let m = PanelMesh::new(&spec(na, nr, ns));
+                (m.len(), m.froude_krylov(&w, &pos, &r, t, RHO))
+            })
+            .collect()
+    })
+}
+
+/// Relative difference of the force and of the moment vectors.
+fn rel(a: &Vector6<f64>, b: &Vector6<f64>) -> (f64, f64) {
+    (
+        (a.fixed_rows::<3>(0) - b.fixed_rows::<3>(0)).norm() / a.fixed_rows::<3>(0).norm(),
+        (a.fixed_rows::<3>(3) - b.fixed_rows::<3>(3)).norm() / a.fixed_rows::<3>(3).norm(),
+    )
+}
+
+/// The recommended 32/16/8 mesh against the finest level (dF fin, dM fin).
+fn recommended_vs_finest() -> (f64, f64) {
+    let res = convergence_levels();
+    let l = LEVELS
+        .iter()
+        .position(|&l| {
+            l == (
+                RECOMMENDED_N_AXIAL,
+                RECOMMENDED_N_AROUND,
+                RECOMMENDED_N_SPAN,
+            )
+        })
+        .expect("recommended level in the table");
+    let d = rel(&res[l].1, &res.last().unwrap().1);
+    println!(
+        "recommended {RECOMMENDED_N_AXIAL}/{RECOMMENDED_N_AROUND}/{RECOMMENDED_N_SPAN} vs finest: force {:.3e}, moment {:.3e}",
+        d.0, d.1
+    );
+    d
+}
+
+/// The two finest levels (192/96/48 and 384/192/96) against each other.
+fn two_finest() -> (f64, f64) {
+    let res = convergence_levels();
+    let n = res.len();
+    let d = rel(&res[n - 1].1, &res[n - 2].1);
+    println!("two finest levels: force {:.3e}, moment {:.3e}", d.0, d.1);
+    d
+}
+
 #[test]
 fn fk_converges_with_refinement() {
-    let (w, pos, r, t) = crossing_case();
-    let levels = [
-        (12, 6, 3),
-        (24, 12, 6),
-        (32, 16, 8),
-        (48, 24, 12),
-        (96, 48, 24),
-        (192, 96, 48),
-        (384, 192, 96),
-    ];
-    let res: Vec<(usize, Vector6<f64>)> = levels
-        .iter()
-        .map(|&(na, nr, ns)| {
-            let m = PanelMesh::new(&spec(na, nr, ns));
-            (m.len(), m.froude_krylov(&w, &pos, &r, t, RHO))
-        })
-        .collect();
+    let res = convergence_levels();
     let fin = res.last().unwrap().1;
-    let rel = |a: &Vector6<f64>, b: &Vector6<f64>| {
-        (
-            (a.fixed_rows::<3>(0) - b.fixed_rows::<3>(0)).norm() / a.fixed_rows::<3>(0).norm(),
-            (a.fixed_rows::<3>(3) - b.fixed_rows::<3>(3)).norm() / a.fixed_rows::<3>(3).norm(),
-        )
-    };
     println!(
         "{:>7} {:>8} {:>6} {:>7} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}",
         "n_axial",
@@ -366,7 +494,7 @@ fn fk_converges_with_refinement() {
         "dM fin"
     );
     let mut last = (1.0, 1.0);
-    for (l, &(na, nr, ns)) in levels.iter().enumerate() {
+    for (l, &(na, nr, ns)) in LEVELS.iter().enumerate() {
         let (n, f) = &res[l];
         let (df, dm) = if l > 0 {
             rel(f, &res[l - 1].1)
@@ -397,6 +525,38 @@ fn fk_converges_with_refinement() {
         last.0 < 1e-3 && last.1 < 1e-3,
         "relative change between the two finest levels: {last:?}"
     );
+}
+
+/// README (`numerics.{panelAxial,panelAround,panelSpan}` = 32, 16, 8):
+/// "Froude–Krylov mesh within 1e-3 of the converged load"; the force is
+/// 7.5e-4 off the finest level.
+#[test]
+fn fk_default_mesh_force_within_1e_3_of_converged() {
+    let (ef, _) = recommended_vs_finest();
+    assert!(ef < 1e-3, "force {ef:.3e} off the finest level");
+}
+
+/// README (`numerics.{panelAxial,panelAround,panelSpan}`): the moment is
+/// 9.7e-4 off the finest level, under 1e-3 but by only 3%, so the bound
+/// asserted is 2e-3 (about 2x).
+#[test]
+fn fk_default_mesh_moment_is_about_9_7e_4_off_converged() {
+    let (_, em) = recommended_vs_finest();
+    assert!(em < 2e-3, "moment {em:.3e} off the finest level");
+}
+
+/// docs/disturbances.md: the two finest levels differ by 1.6e-5 in force.
+#[test]
+fn fk_two_finest_levels_force_differ_by_about_1_6e_5() {
+    let (df, _) = two_finest();
+    assert!(df < 3.5e-5, "force change {df:.3e}, documented 1.6e-5");
+}
+
+/// docs/disturbances.md: the two finest levels differ by 2.3e-5 in moment.
+#[test]
+fn fk_two_finest_levels_moment_differ_by_about_2_3e_5() {
+    let (_, dm) = two_finest();
+    assert!(dm < 5e-5, "moment change {dm:.3e}, documented 2.3e-5");
 }
 
 fn max_jump(m: &PanelMesh, n: usize) -> (f64, f64) {

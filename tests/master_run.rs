@@ -157,8 +157,14 @@ fn initial_exchange_reaches_every_input_before_the_first_step() {
     let table = Table::read(&dir.join("out"));
     assert_eq!(table.col("time")[0], 0.25);
     assert!((table.col("src.y")[0] - 1.0).abs() < 1e-15);
-    assert!((table.col("lag1.y")[0] - 1.0).abs() < 1e-15, "lag1.u not exchanged");
-    assert!((table.col("lag2.y")[0] - 1.0).abs() < 1e-15, "lag2.u not exchanged");
+    assert!(
+        (table.col("lag1.y")[0] - 1.0).abs() < 1e-15,
+        "lag1.u not exchanged"
+    );
+    assert!(
+        (table.col("lag2.y")[0] - 1.0).abs() < 1e-15,
+        "lag2.u not exchanged"
+    );
 }
 
 #[test]

@@ -163,10 +163,9 @@ fn single_medium_limits_exact() {
     assert_eq!(e.phase, Phase::Air);
 }
 
-/// Phase timings on the reference pose of eq 31 (x_d, z = −h_d, θ = 0.698):
-/// nose breaks the surface at 0.9 ± 0.1 s, everything out at 1.8 ± 0.1 s.
-#[test]
-fn phase_timings_on_reference_pose() {
+/// First λ < 1 and first λ = 0 on the reference pose of eq 31
+/// (x_d, z = −h_d, θ = 0.698) sampled on the 1 ms grid over [0, 2.5] s.
+fn phase_times_on_reference_pose() -> (f64, f64) {
     let p = plant();
     let mut first_partial = None;
     let mut first_dry = None;
@@ -181,10 +180,76 @@ fn phase_timings_on_reference_pose() {
             first_dry = Some(t);
         }
     }
-    let (t1, t2) = (first_partial.unwrap(), first_dry.unwrap());
-    println!("reference pose: first λ<1 at t = {t1:.3} s, first λ=0 at t = {t2:.3} s");
+    (first_partial.unwrap(), first_dry.unwrap())
+}
+
+/// README: the nose breaks the surface of the reference pose at 0.899 s
+/// (paper ≈ 0.9 s); exact on the 1 ms grid, so within half a grid step.
+#[test]
+fn nose_out_on_reference_pose_at_0_899_s() {
+    let (t1, _) = phase_times_on_reference_pose();
+    println!("reference pose: first λ<1 at t = {t1:.4} s");
     assert!((t1 - 0.9).abs() <= 0.1, "nose breaks at {t1}");
+    assert!(
+        (t1 - 0.899).abs() < 5e-4,
+        "nose breaks at {t1}, documented 0.899 s"
+    );
+}
+
+/// README: the reference pose is fully out at 1.801 s (paper ≈ 1.8 s);
+/// exact on the 1 ms grid, so within half a grid step.
+#[test]
+fn fully_out_on_reference_pose_at_1_801_s() {
+    let (_, t2) = phase_times_on_reference_pose();
+    println!("reference pose: first λ=0 at t = {t2:.4} s");
     assert!((t2 - 1.8).abs() <= 0.1, "fully out at {t2}");
+    assert!(
+        (t2 - 1.801).abs() < 5e-4,
+        "fully out at {t2}, documented 1.801 s"
+    );
+}
+
+/// The resolution pose of `docs/plant-model.md` section 2 (z = 0.5 m,
+/// θ = 0.698, λ = 0.643) with `n` hull slices: (λ, centre of buoyancy, I_A,yy).
+fn at_resolution(n: usize) -> (f64, nalgebra::Vector3<f64>, f64) {
+    let mut params = PlantParams::default();
+    params.numerics.hull_slices = n;
+    let s = sample(&Plant::new(params).unwrap(), 0.5, 0.698);
+    (s.lambda, s.cb, s.added_mass[(4, 4)])
+}
+
+/// README (`numerics.hullSlices` = 40): centre of buoyancy within 2e-4 m of
+/// converged (docs: x = 0.06010 m at 40 slices, 0.05993 m at 640); λ is
+/// exact whatever the slice count.
+#[test]
+fn hull_slices_40_centre_of_buoyancy_within_2e_4_m_of_converged() {
+    let (l40, cb40, _) = at_resolution(40);
+    let (l640, cb640, _) = at_resolution(640);
+    let d = (cb40 - cb640).norm();
+    println!(
+        "centre of buoyancy (x): 40 slices {:.5} m, 640 slices {:.5} m; Δr_b = [{:.3e}, {:.3e}, {:.3e}], |Δr_b| = {d:.3e} m; λ = {l40:.9} / {l640:.9}",
+        cb40.x, cb640.x, cb40.x - cb640.x, cb40.y - cb640.y, cb40.z - cb640.z
+    );
+    assert!((l40 - 0.643).abs() < 5e-4, "λ = {l40}, documented 0.643");
+    assert!((l40 - l640).abs() < 1e-9, "λ {l40} vs {l640}");
+    assert!((cb40.x - 0.06010).abs() < 5e-6, "x_b(40) = {}", cb40.x);
+    assert!((cb640.x - 0.05993).abs() < 5e-6, "x_b(640) = {}", cb640.x);
+    assert!(d < 2e-4, "|Δr_b| = {d:.3e} m, documented < 2e-4 m");
+}
+
+/// README (`numerics.hullSlices` = 40): pitch added mass within 0.2% of
+/// converged (docs: 3.400 kg·m² at 40 slices, 3.394 at 640).
+#[test]
+fn hull_slices_40_pitch_added_mass_within_0_2_percent_of_converged() {
+    let (_, _, m40) = at_resolution(40);
+    let (_, _, m640) = at_resolution(640);
+    let rel = (m40 - m640).abs() / m640;
+    println!(
+        "pitch added mass: 40 slices {m40:.4}, 640 slices {m640:.4} kg·m², relative {rel:.3e}"
+    );
+    assert!((m40 - 3.400).abs() < 5e-4, "I_A,yy(40) = {m40}");
+    assert!((m640 - 3.394).abs() < 5e-4, "I_A,yy(640) = {m640}");
+    assert!(rel < 2e-3, "relative {rel:.3e}, documented < 0.2%");
 }
 
 /// With waves on, λ and M_A are continuous in time at a fixed pose near the

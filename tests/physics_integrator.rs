@@ -1,5 +1,6 @@
 //! Accuracy of the Dormand-Prince integrator inside the plant (SPEC 3.4).
 use nalgebra::{SVector, Vector6};
+use std::sync::OnceLock;
 use uaav::physics::integrator::{dopri5, PhysicsError, Tolerances};
 use uaav::physics::{Plant, PlantParams, State};
 
@@ -54,46 +55,116 @@ fn dopri5_oscillator() {
     ));
 }
 
-/// Default tolerances at 1 ms steps against a rtol = atol = 1e-12 reference,
-/// over the first 1 s of the default scenario with constant τ (it crosses
-/// the surface in that second).
+/// The four runs of the accuracy table in `docs/plant-model.md` section 6,
+/// computed once per test binary: the rtol = atol = 1e-12 reference
+/// (maxStep 0.25 ms, 1000 × 1 ms) and the default tolerances at 1000 × 1 ms
+/// and 100 × 10 ms, each over the first 1 s of the default scenario with
+/// constant τ (it crosses the surface in that second).
+struct Runs {
+    reference: (State, u64),
+    one_ms: (State, u64),
+    ten_ms: (State, u64),
+}
+
+fn runs() -> &'static Runs {
+    static RUNS: OnceLock<Runs> = OnceLock::new();
+    RUNS.get_or_init(|| {
+        let mut tight = PlantParams::default();
+        tight.numerics.rtol = 1e-12;
+        tight.numerics.atol = 1e-12;
+        tight.numerics.max_step = 2.5e-4;
+        Runs {
+            reference: run(&tight, 1.0, 1000),
+            one_ms: run(&PlantParams::default(), 1.0, 1000),
+            ten_ms: run(&PlantParams::default(), 1.0, 100),
+        }
+    })
+}
+
+/// README / docs: 1000 × 1 ms against the 1e-12 reference, |Δη|∞ = 1.8e-10 m.
 #[test]
-fn accuracy_against_tight_reference() {
-    let mut tight = PlantParams::default();
-    tight.numerics.rtol = 1e-12;
-    tight.numerics.atol = 1e-12;
-    tight.numerics.max_step = 2.5e-4;
-    let (x_ref, ev_ref) = run(&tight, 1.0, 1000);
-    let (x, ev) = run(&PlantParams::default(), 1.0, 1000);
-    let (x10, ev10) = run(&PlantParams::default(), 1.0, 100);
-    let (ep10, ev10_err) = err(&x10, &x_ref);
-    println!("default tolerances, 100 x 10 ms: |Δη|∞ = {ep10:.3e}, |Δν|∞ = {ev10_err:.3e} ({ev10} RHS evals)");
-    assert!(
-        ep10 < 1e-6 && ev10_err < 1e-5,
-        "error {ep10:.3e} {ev10_err:.3e}"
+fn integrator_eta_error_at_1ms_steps_is_about_1_8e_10() {
+    let r = runs();
+    let (ep, _) = err(&r.one_ms.0, &r.reference.0);
+    println!(
+        "default tolerances, 1000 x 1 ms: |Δη|∞ = {ep:.3e} ({} RHS evals; reference {})",
+        r.one_ms.1, r.reference.1
     );
+    assert!(ep < 1e-6, "error {ep:.3e}");
+    assert!(ep < 3.6e-10, "|Δη|∞ = {ep:.3e}, documented 1.8e-10");
+}
+
+/// docs: 1000 × 1 ms against the 1e-12 reference, |Δν|∞ = 1.5e-8.
+#[test]
+fn integrator_nu_error_at_1ms_steps_is_about_1_5e_8() {
+    let r = runs();
+    let (_, ev) = err(&r.one_ms.0, &r.reference.0);
+    println!("default tolerances, 1000 x 1 ms: |Δν|∞ = {ev:.3e}");
+    assert!(ev < 1e-5, "error {ev:.3e}");
+    assert!(ev < 3e-8, "|Δν|∞ = {ev:.3e}, documented 1.5e-8");
+}
+
+/// docs: 100 × 10 ms against the 1e-12 reference, |Δη|∞ = 9.3e-9 m.
+#[test]
+fn integrator_eta_error_at_10ms_steps_is_about_9_3e_9() {
+    let r = runs();
+    let (ep, _) = err(&r.ten_ms.0, &r.reference.0);
+    println!(
+        "default tolerances, 100 x 10 ms: |Δη|∞ = {ep:.3e} ({} RHS evals)",
+        r.ten_ms.1
+    );
+    assert!(ep < 1e-6, "error {ep:.3e}");
+    assert!(ep < 1.9e-8, "|Δη|∞ = {ep:.3e}, documented 9.3e-9");
+}
+
+/// docs: 100 × 10 ms against the 1e-12 reference, |Δν|∞ = 5.4e-7.
+#[test]
+fn integrator_nu_error_at_10ms_steps_is_about_5_4e_7() {
+    let r = runs();
+    let (_, ev) = err(&r.ten_ms.0, &r.reference.0);
+    println!("default tolerances, 100 x 10 ms: |Δν|∞ = {ev:.3e}");
+    assert!(ev < 1e-5, "error {ev:.3e}");
+    assert!(ev < 1.1e-6, "|Δν|∞ = {ev:.3e}, documented 5.4e-7");
+}
+
+/// docs: 1000 × 1 ms and 100 × 10 ms reach the same end state, |Δη|∞ = 9.5e-9 m.
+#[test]
+fn integrator_eta_1ms_vs_10ms_steps_differ_by_about_9_5e_9() {
+    let r = runs();
+    let (ep, _) = err(&r.one_ms.0, &r.ten_ms.0);
+    println!(
+        "1000 x 1 ms vs 100 x 10 ms: |Δη|∞ = {ep:.3e} ({} vs {} RHS evals)",
+        r.one_ms.1, r.ten_ms.1
+    );
+    assert!(ep < 1e-6, "difference {ep:.3e}");
+    assert!(ep < 1.9e-8, "|Δη|∞ = {ep:.3e}, documented 9.5e-9");
+}
+
+/// docs: 1000 × 1 ms and 100 × 10 ms reach the same end state, |Δν|∞ = 5.6e-7.
+#[test]
+fn integrator_nu_1ms_vs_10ms_steps_differ_by_about_5_6e_7() {
+    let r = runs();
+    let (_, ev) = err(&r.one_ms.0, &r.ten_ms.0);
+    println!("1000 x 1 ms vs 100 x 10 ms: |Δν|∞ = {ev:.3e}");
+    assert!(ev < 1e-5, "difference {ev:.3e}");
+    assert!(ev < 1.1e-6, "|Δν|∞ = {ev:.3e}, documented 5.6e-7");
+}
+
+/// docs: the accuracy run is crossing the surface at 1 s, λ(1 s) = 0.394.
+#[test]
+fn integrator_run_immersion_at_1s_is_0_394() {
+    let r = runs();
     let plant = Plant::new(PlantParams::default()).unwrap();
-    let lambda = plant.evaluate(1.0, &x, &tau()).immersion;
-    let (ep, ev_err) = err(&x, &x_ref);
-    println!("default tolerances, 1000 x 1 ms: |Δη|∞ = {ep:.3e}, |Δν|∞ = {ev_err:.3e} ({ev} RHS evals; reference {ev_ref}); λ(1 s) = {lambda:.3}");
+    let lambda = plant.evaluate(1.0, &r.one_ms.0, &tau()).immersion;
+    println!("λ(1 s) = {lambda:.6}");
     assert!(
         lambda < 1.0,
         "the run should be crossing the surface by 1 s"
     );
-    assert!(ep < 1e-6 && ev_err < 1e-5, "error {ep:.3e} {ev_err:.3e}");
-}
-
-/// 1000 × 1 ms and 100 × 10 ms reach the same end state.
-#[test]
-fn step_size_independence() {
-    let p = PlantParams::default();
-    let (a, ea) = run(&p, 1.0, 1000);
-    let (b, eb) = run(&p, 1.0, 100);
-    let (ep, ev) = err(&a, &b);
-    println!(
-        "1000 x 1 ms vs 100 x 10 ms: |Δη|∞ = {ep:.3e}, |Δν|∞ = {ev:.3e} ({ea} vs {eb} RHS evals)"
+    assert!(
+        (lambda - 0.394).abs() < 5e-4,
+        "λ(1 s) = {lambda:.6}, documented 0.394"
     );
-    assert!(ep < 1e-6 && ev < 1e-5, "difference {ep:.3e} {ev:.3e}");
 }
 
 /// A step ends exactly at t + h, also for awkward step sizes.

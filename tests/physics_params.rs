@@ -81,3 +81,37 @@ fn serde_round_trip() {
         back.evaluate(0.3, &x, &tau).xdot
     );
 }
+
+/// README (`vehicle.mass` = 32.5 kg): "2% below ρ_w∇ = 33.18 kg".
+#[test]
+fn displaced_mass_rho_w_volume_is_33_18_kg() {
+    let p = PlantParams::default();
+    let plant = Plant::new(p.clone()).unwrap();
+    let volume = plant.geometry().volume;
+    let displaced = p.environment.rho_water * volume;
+    let below = 1.0 - p.vehicle.mass / displaced;
+    println!(
+        "∇ = {volume:.6} m³, ρ_w∇ = {displaced:.4} kg; m = {} kg is {:.2}% below",
+        p.vehicle.mass,
+        100.0 * below
+    );
+    assert!((volume - 0.032368).abs() < 5e-7, "∇ = {volume}");
+    assert!((displaced - 33.18).abs() < 0.01, "ρ_w∇ = {displaced:.4} kg");
+    assert!((below - 0.02).abs() < 0.005, "{:.2}% below", 100.0 * below);
+}
+
+/// README (`vehicle.mass`): "slightly positive buoyancy (6.7 N)". Measured
+/// (ρ_w∇ − m) g = 6.64 N, which rounds to 6.6 N, not 6.7 N.
+#[test]
+fn buoyancy_surplus_fully_submerged_is_6_64_n() {
+    let p = PlantParams::default();
+    let plant = Plant::new(p.clone()).unwrap();
+    let g = p.environment.gravity;
+    let surplus = (p.environment.rho_water * plant.geometry().volume - p.vehicle.mass) * g;
+    println!("(ρ_w∇ − m) g = {surplus:.4} N (README: 6.7 N)");
+    assert!(surplus > 0.0, "not positively buoyant: {surplus}");
+    assert!(
+        (surplus - 6.64).abs() < 0.01,
+        "(ρ_w∇ − m) g = {surplus:.4} N"
+    );
+}

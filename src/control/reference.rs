@@ -221,4 +221,22 @@ mod tests {
         let b = Reference::default();
         assert_eq!(b.sample(0.7, &ext), Reference::eq31(0.7, 0.698));
     }
+
+    /// README (`vehicle.lu` rationale): the nose top edge reaches the surface
+    /// at h_d(0.9 s) = −1.2013 m (NED z_d = +1.2013 m).
+    #[test]
+    fn h_d_at_0_9_s_is_minus_1_2013_m() {
+        let h = -Reference::eq31(0.9, 0.698).x1d[2];
+        println!("h_d(0.9 s) = {h:.6} m");
+        assert!((h + 1.2013).abs() < 1e-4, "h_d(0.9) = {h}");
+    }
+
+    /// README (`vehicle.ld` rationale): the tail lower edge leaves the surface
+    /// at h_d(1.8 s) = 0.4809 m (NED z_d = −0.4809 m).
+    #[test]
+    fn h_d_at_1_8_s_is_0_4809_m() {
+        let h = -Reference::eq31(1.8, 0.698).x1d[2];
+        println!("h_d(1.8 s) = {h:.6} m");
+        assert!((h - 0.4809).abs() < 1e-4, "h_d(1.8) = {h}");
+    }
 }
