@@ -882,8 +882,8 @@ fn saturate_heave(tau: &Vector6<f64>) -> Vector6<f64> {
 /// A plant whose actuators saturate (a third-party plant with limits the
 /// controller does not know): with `appliedTau.*` connected the observer
 /// measures the disturbance with the τ that really acted and stays as
-/// accurate on X and M as with ideal actuators (within 1.5 percentage
-/// points); without it, it takes its own unsaturated τ and reports the
+/// accurate on X and M as with ideal actuators (docs/controller.md: within
+/// 0.01 percentage points; asserted 0.02); without it, it takes its own unsaturated τ and reports the
 /// missing heave force as a disturbance of hundreds of newtons (Z error
 /// above 100 times the largest eq 30 load). Both exchange orders.
 #[test]
@@ -907,8 +907,13 @@ fn applied_tau_keeps_the_observer_right_when_the_plant_saturates() {
         );
         for order in 0..2 {
             for i in [0, 3] {
+                println!(
+                    "{scheme:?} order {}: channel {i} saturated - ideal {:+.4} points",
+                    order + 1,
+                    100.0 * (with[order][i] - ideal[order][i])
+                );
                 assert!(
-                    (with[order][i] - ideal[order][i]).abs() < 0.015,
+                    (with[order][i] - ideal[order][i]).abs() < 2e-4,
                     "{scheme:?} order {}: channel {i} {} vs ideal {}",
                     order + 1,
                     with[order][i],

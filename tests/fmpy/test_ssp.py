@@ -129,3 +129,25 @@ def test_container_fmu_agrees_with_uaav_run_gauss_seidel(gauss_seidel):
     print("container FMU vs uaav run --scheme gauss-seidel:", {k: f"{v:.2e}" for k, v in diffs.items()})
     # README: 1.05e-5 m over the run.
     assert max(diffs.values()) < 2.5e-5
+
+
+def test_a_changed_initial_state_reaches_the_controller_before_its_first_sample():
+    """`uaav run` exchanges every connection in Initialization Mode: with the
+    plant started 3 m deep, the controller's first outputs (read before any
+    set under Jacobi) are those for z = 3 m, not for its own start values
+    (the default 2 m): the error is 3 m against the reference, and both orders
+    of exchange give the plant the same first control."""
+    first = {}
+    for scheme in ("gauss-seidel", "jacobi"):
+        out = pathlib.Path(tempfile.mkdtemp())
+        exe = target_dir() / "release" / "uaav"
+        subprocess.run([str(exe), "run", str(SSP), "--scheme", scheme, "--stop", "0.01", "--out", str(out),
+                        "-q", "--set", "plant.initial.eta.z=3"], check=True)
+        with open(out / "results.csv") as f:
+            first[scheme] = {k: float(v) for k, v in next(csv.DictReader(f)).items()}
+        shutil.rmtree(out)
+    for scheme, row in first.items():
+        assert row["plant.eta.z"] == 3.0
+        assert row["controller.error.z"] == pytest.approx(3.0 - row["controller.reference.z"], abs=1e-15), scheme
+    for c in master.TAU:
+        assert first["jacobi"]["controller." + c] == first["gauss-seidel"]["controller." + c], c
