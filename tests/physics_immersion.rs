@@ -189,7 +189,6 @@ fn phase_times_on_reference_pose() -> (f64, f64) {
 fn nose_out_on_reference_pose_at_0_899_s() {
     let (t1, _) = phase_times_on_reference_pose();
     println!("reference pose: first λ<1 at t = {t1:.4} s");
-    assert!((t1 - 0.9).abs() <= 0.1, "nose breaks at {t1}");
     assert!(
         (t1 - 0.899).abs() < 5e-4,
         "nose breaks at {t1}, documented 0.899 s"
@@ -202,7 +201,6 @@ fn nose_out_on_reference_pose_at_0_899_s() {
 fn fully_out_on_reference_pose_at_1_801_s() {
     let (_, t2) = phase_times_on_reference_pose();
     println!("reference pose: first λ=0 at t = {t2:.4} s");
-    assert!((t2 - 1.8).abs() <= 0.1, "fully out at {t2}");
     assert!(
         (t2 - 1.801).abs() < 5e-4,
         "fully out at {t2}, documented 1.801 s"

@@ -90,7 +90,6 @@ fn integrator_eta_error_at_1ms_steps_is_about_1_8e_10() {
         "default tolerances, 1000 x 1 ms: |Δη|∞ = {ep:.3e} ({} RHS evals; reference {})",
         r.one_ms.1, r.reference.1
     );
-    assert!(ep < 1e-6, "error {ep:.3e}");
     assert!(ep < 3.6e-10, "|Δη|∞ = {ep:.3e}, documented 1.8e-10");
 }
 
@@ -100,7 +99,6 @@ fn integrator_nu_error_at_1ms_steps_is_about_1_5e_8() {
     let r = runs();
     let (_, ev) = err(&r.one_ms.0, &r.reference.0);
     println!("default tolerances, 1000 x 1 ms: |Δν|∞ = {ev:.3e}");
-    assert!(ev < 1e-5, "error {ev:.3e}");
     assert!(ev < 3e-8, "|Δν|∞ = {ev:.3e}, documented 1.5e-8");
 }
 
@@ -113,7 +111,6 @@ fn integrator_eta_error_at_10ms_steps_is_about_9_3e_9() {
         "default tolerances, 100 x 10 ms: |Δη|∞ = {ep:.3e} ({} RHS evals)",
         r.ten_ms.1
     );
-    assert!(ep < 1e-6, "error {ep:.3e}");
     assert!(ep < 1.9e-8, "|Δη|∞ = {ep:.3e}, documented 9.3e-9");
 }
 
@@ -123,7 +120,6 @@ fn integrator_nu_error_at_10ms_steps_is_about_5_4e_7() {
     let r = runs();
     let (_, ev) = err(&r.ten_ms.0, &r.reference.0);
     println!("default tolerances, 100 x 10 ms: |Δν|∞ = {ev:.3e}");
-    assert!(ev < 1e-5, "error {ev:.3e}");
     assert!(ev < 1.1e-6, "|Δν|∞ = {ev:.3e}, documented 5.4e-7");
 }
 
@@ -136,7 +132,6 @@ fn integrator_eta_1ms_vs_10ms_steps_differ_by_about_9_5e_9() {
         "1000 x 1 ms vs 100 x 10 ms: |Δη|∞ = {ep:.3e} ({} vs {} RHS evals)",
         r.one_ms.1, r.ten_ms.1
     );
-    assert!(ep < 1e-6, "difference {ep:.3e}");
     assert!(ep < 1.9e-8, "|Δη|∞ = {ep:.3e}, documented 9.5e-9");
 }
 
@@ -146,7 +141,6 @@ fn integrator_nu_1ms_vs_10ms_steps_differ_by_about_5_6e_7() {
     let r = runs();
     let (_, ev) = err(&r.one_ms.0, &r.ten_ms.0);
     println!("1000 x 1 ms vs 100 x 10 ms: |Δν|∞ = {ev:.3e}");
-    assert!(ev < 1e-5, "difference {ev:.3e}");
     assert!(ev < 1.1e-6, "|Δν|∞ = {ev:.3e}, documented 5.6e-7");
 }
 

@@ -17,9 +17,11 @@
 //!   that the τ the plant really held over that step explains (`applied`,
 //!   the plant's `appliedTau.*`; `None` assumes the controller's own
 //!   committed τ, which is what the plant holds under Gauss–Seidel
-//!   exchange). [`Sample::Held`]: the committed sample's state, held (the
-//!   outputs at t_k + h after a step, before the master sets new inputs);
-//!   nothing is measured, the reference and the filters move on to `t`.
+//!   exchange). [`Sample::Held`]: no new measurement (the outputs at
+//!   t_k + h after a step, before the master sets new inputs): nothing is
+//!   measured, and the law is evaluated at `t` for the state predicted from
+//!   the committed sample ([`Committed::predict`]); the reference and the
+//!   filters move on to `t`.
 //!
 //! Nothing allocates.
 use nalgebra::{Matrix4, Vector4, Vector6};
@@ -325,10 +327,11 @@ pub enum Sample {
         /// τ held by the plant over the step that ended at `t`, if known.
         applied: Option<Vector6<f64>>,
     },
-    /// No new measurement: the state given is the committed sample's, held.
-    /// The outputs are evaluated at `t` (reference, command filter and the
-    /// order-2 observer's extrapolation move on) without folding anything
-    /// into the observer.
+    /// No new measurement: the inputs are still those of the committed
+    /// sample. The outputs are evaluated at `t` for the state predicted
+    /// from it ([`Committed::predict`]; roll and yaw as given), with the
+    /// reference, the command filter and the order-2 observer's
+    /// extrapolation moved on to `t`, and nothing folded into the observer.
     Held,
 }
 

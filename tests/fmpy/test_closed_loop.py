@@ -18,6 +18,7 @@ import numpy as np
 import pytest
 
 import master
+import masters
 from conftest import ROOT
 
 CHANNELS = ["X", "Y", "Z", "M"]
@@ -48,18 +49,8 @@ def monolithic(order=1):
     return {k: np.array([float(r[k]) for r in rows]) for k in rows[0]}
 
 
-def phase_times(res):
-    lam = res.plant["immersion"]
-    return float(res.time[np.argmax(lam < 1.0)]), float(res.time[np.argmax(lam == 0.0)])
-
-
 def relative_errors(res):
-    after = res.time >= T_TRANSIENT - 1e-12
-    out = {}
-    for c in CHANNELS:
-        d, d_hat = res.plant["disturbance." + c], res.controller["disturbanceEstimate." + c]
-        out[c] = float(np.max(np.abs(d_hat - d)[after]) / np.max(np.abs(d)))
-    return out
+    return masters.relative_errors(res, T_TRANSIENT)
 
 
 def test_gauss_seidel_master_reproduces_the_monolithic_run(gs1):
@@ -73,7 +64,7 @@ def test_gauss_seidel_master_reproduces_the_monolithic_run(gs1):
 
 
 def test_phase_timings_match_the_paper(gs1):
-    nose, out = phase_times(gs1)
+    nose, out = masters.phase_times(gs1)
     print(f"nose out at {nose:.3f} s, fully out at {out:.3f} s")
     # README: 0.899 s and 1.801 s, grid points of the 1 ms step.
     assert abs(nose - 0.899) < 5e-4

@@ -10,8 +10,9 @@
 //!   last step from `appliedTau.*` when the master set them.
 //! - `fmi2DoStep(t, h)` commits the sample at t (the observer and the
 //!   command filter advance only there). Afterwards every output belongs to
-//!   t + h: evaluated there with the inputs held ([`Sample::Held`]: the
-//!   reference moves on, nothing is measured) until new inputs arrive.
+//!   t + h: evaluated there with the inputs held ([`Sample::Held`]: for the
+//!   state predicted from the last sample; the reference moves on, nothing
+//!   is measured) until new inputs arrive.
 //! - `appliedTau.*` never set (a third-party plant without that output): the
 //!   observer takes the controller's own last τ as the one the plant held,
 //!   which is right under Gauss–Seidel exchange only; logged once under
