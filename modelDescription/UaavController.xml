@@ -517,11 +517,11 @@
       <Real unit="m/s2" min="0.0" start="9.81"/>
     </ScalarVariable>
     <!-- index 112 -->
-    <ScalarVariable name="nominal.numerics.hullSlices" valueReference="111" description="Axial hull slices of the immersion, added-mass and drag integrals" causality="parameter" variability="fixed">
+    <ScalarVariable name="nominal.numerics.hullSlices" valueReference="111" description="Axial hull slices of the immersion, added-mass, drag and wave-load integrals" causality="parameter" variability="fixed">
       <Integer min="1" max="4096" start="40"/>
     </ScalarVariable>
     <!-- index 113 -->
-    <ScalarVariable name="nominal.numerics.wingStrips" valueReference="112" description="Span strips per wing" causality="parameter" variability="fixed">
+    <ScalarVariable name="nominal.numerics.wingStrips" valueReference="112" description="Span strips per wing (immersion, added mass, lift and wave load)" causality="parameter" variability="fixed">
       <Integer min="1" max="4096" start="6"/>
     </ScalarVariable>
   </ModelVariables>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="UaavPlant" guid="{0906e132-9acb-70da-77e3-0dde34bdb412}" description="6-DOF unmanned aerial-aquatic vehicle crossing the water surface, with wind, wave and synthetic disturbance loads (Cao et al., J. Mar. Sci. Eng. 2024, 12(1), 60)" author="uaav-fmu" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="UaavPlant" guid="{eb116daa-f089-9c05-4d31-6da6f7374830}" description="6-DOF unmanned aerial-aquatic vehicle crossing the water surface, with wind, wave and synthetic disturbance loads (Cao et al., J. Mar. Sci. Eng. 2024, 12(1), 60)" author="uaav-fmu" version="0.1.0" generationTool="fmi2-export 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="UaavPlant" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -372,11 +372,11 @@
       <Real unit="m/s2" min="0.0" start="9.81"/>
     </ScalarVariable>
     <!-- index 76 -->
-    <ScalarVariable name="numerics.hullSlices" valueReference="75" description="Axial hull slices of the immersion, added-mass and drag integrals" causality="parameter" variability="fixed">
+    <ScalarVariable name="numerics.hullSlices" valueReference="75" description="Axial hull slices of the immersion, added-mass, drag and wave-load integrals" causality="parameter" variability="fixed">
       <Integer min="1" max="4096" start="40"/>
     </ScalarVariable>
     <!-- index 77 -->
-    <ScalarVariable name="numerics.wingStrips" valueReference="76" description="Span strips per wing" causality="parameter" variability="fixed">
+    <ScalarVariable name="numerics.wingStrips" valueReference="76" description="Span strips per wing (immersion, added mass, lift and wave load)" causality="parameter" variability="fixed">
       <Integer min="1" max="4096" start="6"/>
     </ScalarVariable>
     <!-- index 78 -->
@@ -492,27 +492,15 @@
       <Real unit="rad/s" start="0.0"/>
     </ScalarVariable>
     <!-- index 106 -->
-    <ScalarVariable name="numerics.panelAxial" valueReference="105" description="Froude-Krylov panel mesh: panels along the hull" causality="parameter" variability="fixed">
-      <Integer min="1" max="4096" start="32"/>
-    </ScalarVariable>
-    <!-- index 107 -->
-    <ScalarVariable name="numerics.panelAround" valueReference="106" description="Froude-Krylov panel mesh: panels around the hull" causality="parameter" variability="fixed">
-      <Integer min="3" max="4096" start="16"/>
-    </ScalarVariable>
-    <!-- index 108 -->
-    <ScalarVariable name="numerics.panelSpan" valueReference="107" description="Froude-Krylov panel mesh: panels along each wing&apos;s span" causality="parameter" variability="fixed">
-      <Integer min="1" max="4096" start="8"/>
-    </ScalarVariable>
-    <!-- index 109 -->
-    <ScalarVariable name="numerics.rtol" valueReference="108" description="Relative tolerance of the Dormand-Prince 5(4) integrator" causality="parameter" variability="fixed">
+    <ScalarVariable name="numerics.rtol" valueReference="105" description="Relative tolerance of the Dormand-Prince 5(4) integrator" causality="parameter" variability="fixed">
       <Real unit="1" min="0.0" start="1e-6"/>
     </ScalarVariable>
-    <!-- index 110 -->
-    <ScalarVariable name="numerics.atol" valueReference="109" description="Absolute tolerance of the integrator, in state units" causality="parameter" variability="fixed">
+    <!-- index 107 -->
+    <ScalarVariable name="numerics.atol" valueReference="106" description="Absolute tolerance of the integrator, in state units" causality="parameter" variability="fixed">
       <Real unit="1" min="0.0" start="1e-8"/>
     </ScalarVariable>
-    <!-- index 111 -->
-    <ScalarVariable name="numerics.maxStep" valueReference="110" description="Largest internal integration step" causality="parameter" variability="fixed">
+    <!-- index 108 -->
+    <ScalarVariable name="numerics.maxStep" valueReference="107" description="Largest internal integration step" causality="parameter" variability="fixed">
       <Real unit="s" min="0.0" start="0.005"/>
     </ScalarVariable>
   </ModelVariables>

@@ -62,8 +62,8 @@ macro_rules! vehicle_parameters {
             (real, "environment.rhoWater", Fixed, "kg/m3", Some(0.0), None, "Water density rho_w", [environment.rho_water]),
             (real, "environment.rhoAir", Fixed, "kg/m3", Some(0.0), None, "Air density rho_air", [environment.rho_air]),
             (real, "environment.gravity", Fixed, "m/s2", Some(0.0), None, "Gravitational acceleration g", [environment.gravity]),
-            (count, "numerics.hullSlices", 1, "Axial hull slices of the immersion, added-mass and drag integrals", [numerics.hull_slices]),
-            (count, "numerics.wingStrips", 1, "Span strips per wing", [numerics.wing_strips]),
+            (count, "numerics.hullSlices", 1, "Axial hull slices of the immersion, added-mass, drag and wave-load integrals", [numerics.hull_slices]),
+            (count, "numerics.wingStrips", 1, "Span strips per wing (immersion, added mass, lift and wave load)", [numerics.wing_strips]),
         ]);
     };
 }

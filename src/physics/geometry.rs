@@ -96,6 +96,52 @@ pub fn slice_wetted_fraction(d_a: f64, d_b: f64, rho: f64) -> f64 {
     g.clamp(0.0, 1.0)
 }
 
+/// F₂(u) = ∫₋₁ᵘ F(t) dt (F of [`segment_fraction_integral`]): for |u| < 1,
+/// [u² acos(−u)/2 − (asin u − u√(1−u²))/4 + (u√(1−u²) + asin u)/2
+/// − (u(5 − 2u²)√(1−u²) + 3 asin u)/24]/π + 1/16; 0 for u ≤ −1 and
+/// 5/8 + (u² − 1)/2 for u ≥ 1.
+pub fn segment_fraction_integral2(u: f64) -> f64 {
+    if u <= -1.0 {
+        0.0
+    } else if u >= 1.0 {
+        0.625 + 0.5 * (u * u - 1.0)
+    } else {
+        let sw = (1.0 - u * u).sqrt();
+        let asin = u.asin();
+        (0.5 * u * u * (-u).acos() - 0.25 * (asin - u * sw) + 0.5 * (u * sw + asin)
+            - (u * (5.0 - 2.0 * u * u) * sw + 3.0 * asin) / 24.0)
+            / PI
+            + 0.0625
+    }
+}
+
+/// G₂(d; ρ) = ∫ G dd = ρ² F₂(d/ρ); G₂(d; 0) = max(d, 0)²/2.
+fn submerged_ramp_integral2(d: f64, rho: f64) -> f64 {
+    if d >= rho {
+        0.5 * d * d + rho * rho / 8.0
+    } else if d <= -rho {
+        0.0
+    } else {
+        rho * rho * segment_fraction_integral2(d / rho)
+    }
+}
+
+/// Axial centroid of the wetted part of a hull slice ([`slice_wetted_fraction`]),
+/// as the fraction ū ∈ [0, 1] of the way from the `d_a` end to the `d_b`
+/// end: with D = d_b − d_a, ū f = (D G(d_b) − G₂(d_b) + G₂(d_a))/D². ½ for a
+/// level slice or a dry one.
+pub fn slice_wetted_axial_centroid(d_a: f64, d_b: f64, rho: f64) -> f64 {
+    let dd = d_b - d_a;
+    let f = slice_wetted_fraction(d_a, d_b, rho);
+    if f <= 0.0 || dd.abs() <= FLAT_SLICE_DU * rho.max(1e-9) {
+        return 0.5;
+    }
+    let m1 = (dd * submerged_ramp_integral(d_b, rho) - submerged_ramp_integral2(d_b, rho)
+        + submerged_ramp_integral2(d_a, rho))
+        / (dd * dd);
+    (m1 / f).clamp(0.0, 1.0)
+}
+
 /// H(u) = ∫₋₁ᵘ (1−t²)^{3/2} dt = (u(5 − 2u²)√(1−u²) + 3 asin u)/8 + 3π/16,
 /// constant outside [−1, 1] (0 below, 3π/8 above).
 pub fn segment_moment_integral(u: f64) -> f64 {
@@ -131,37 +177,133 @@ pub fn slice_segment_moment(d_a: f64, d_b: f64, rho: f64, radius: f64) -> f64 {
     c * (segment_moment_integral(ub) - segment_moment_integral(ua)) / du
 }
 
-/// Ramp wetted fraction of a thin box station whose depth band is d ± ρ:
-/// r(d) = clamp((d + ρ)/(2ρ), 0, 1); integral R(d) = 0 (d ≤ −ρ),
-/// (d + ρ)²/(4ρ) (|d| < ρ), d (d ≥ ρ).
-pub fn ramp_integral(d: f64, rho: f64) -> f64 {
-    if d >= rho {
-        d
-    } else if d <= -rho {
-        0.0
-    } else {
-        (d + rho) * (d + rho) / (4.0 * rho)
+/// How a wing strip's cross-section (a rectangle of thickness t and width
+/// Δy) spreads the depth of a chord station: the depth of its points is
+/// d + X with X = a u + b v, u, v uniform over the rectangle, i.e. X is the
+/// sum of two uniform spreads of half-widths ½|a| t and ½|b| Δy (a, b the
+/// body z and y components of the depth gradient). `wide` ≥ `narrow` are
+/// those half-widths, sorted.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BoxSpread {
+    /// The larger half-width A, m.
+    pub wide: f64,
+    /// The smaller half-width B, m.
+    pub narrow: f64,
+}
+
+impl BoxSpread {
+    /// The spread of a t × Δy cross-section under the depth gradient
+    /// components (`grad_z`, `grad_y`) across it.
+    pub fn new(grad_z: f64, thickness: f64, grad_y: f64, width: f64) -> Self {
+        let a = 0.5 * (grad_z * thickness).abs();
+        let b = 0.5 * (grad_y * width).abs();
+        BoxSpread {
+            wide: a.max(b),
+            narrow: a.min(b),
+        }
+    }
+
+    /// Wetted fraction of the cross-section at station depth d, the
+    /// distribution function of the trapezoidal X: with W = A + B, V = A − B,
+    /// r = 0 (d ≤ −W), (d + W)²/(8AB) (−W < d < −V), (d + A)/(2A) (|d| ≤ V),
+    /// 1 − r(−d) (d > V); a step at 0 when A = 0.
+    pub fn fraction(&self, d: f64) -> f64 {
+        let (a, b) = (self.wide, self.narrow);
+        if a <= 0.0 {
+            return if d > 0.0 {
+                1.0
+            } else if d < 0.0 {
+                0.0
+            } else {
+                0.5
+            };
+        }
+        if d > 0.0 {
+            return 1.0 - self.fraction(-d);
+        }
+        let (w, v) = (a + b, a - b);
+        if d <= -w {
+            0.0
+        } else if d < -v {
+            (d + w) * (d + w) / (8.0 * a * b)
+        } else {
+            (d + a) / (2.0 * a)
+        }
+    }
+
+    /// R(d) = ∫ r = E[(d + X)⁺]: 0 (d ≤ −W), (d + W)³/(24AB) (−W < d < −V),
+    /// ((d + A)² + B²/3)/(4A) (|d| ≤ V), d + R(−d) (d > V).
+    pub fn integral(&self, d: f64) -> f64 {
+        let (a, b) = (self.wide, self.narrow);
+        if a <= 0.0 {
+            return d.max(0.0);
+        }
+        if d > a - b {
+            return d + self.integral(-d);
+        }
+        let w = a + b;
+        if d <= -w {
+            0.0
+        } else if d < b - a {
+            (d + w).powi(3) / (24.0 * a * b)
+        } else {
+            ((d + a) * (d + a) + b * b / 3.0) / (4.0 * a)
+        }
+    }
+
+    /// R₂(d) = ∫ R = E[((d + X)⁺)²]/2: 0 (d ≤ −W), (d + W)⁴/(96AB)
+    /// (−W < d < −V), ((d + A)³ + B²(d + A))/(12A) (|d| ≤ V),
+    /// d²/2 + (A² + B²)/6 − R₂(−d) (d > V; E[X²] = (A² + B²)/3).
+    pub fn integral2(&self, d: f64) -> f64 {
+        let (a, b) = (self.wide, self.narrow);
+        if a <= 0.0 {
+            return 0.5 * d.max(0.0).powi(2);
+        }
+        if d > a - b {
+            return 0.5 * d * d + (a * a + b * b) / 6.0 - self.integral2(-d);
+        }
+        let w = a + b;
+        if d <= -w {
+            0.0
+        } else if d < b - a {
+            (d + w).powi(4) / (96.0 * a * b)
+        } else {
+            let e = d + a;
+            (e * e * e + b * b * e) / (12.0 * a)
+        }
+    }
+
+    /// Half the full depth range of the cross-section, W = A + B.
+    pub fn half_range(&self) -> f64 {
+        self.wide + self.narrow
     }
 }
 
-/// Mean ramp fraction along a wing chord whose depth goes linearly from `d_a`
-/// to `d_b` with band half-width `rho`: (R(d_b) − R(d_a))/(d_b − d_a).
-pub fn strip_wetted_fraction(d_a: f64, d_b: f64, rho: f64) -> f64 {
+/// Mean wetted fraction of a wing strip whose station depth goes linearly
+/// from `d_a` to `d_b` along the chord: (R(d_b) − R(d_a))/(d_b − d_a), or
+/// the station fraction at the mid-chord for a level strip. Exactly 0 (1)
+/// when the highest (lowest) point of the box is above (below) the surface.
+pub fn strip_wetted_fraction(d_a: f64, d_b: f64, spread: &BoxSpread) -> f64 {
     let dd = d_b - d_a;
-    if dd.abs() <= 1e-7 * rho || dd == 0.0 {
-        let d = 0.5 * (d_a + d_b);
-        if rho > 0.0 {
-            return ((d + rho) / (2.0 * rho)).clamp(0.0, 1.0);
-        }
-        return if d > 0.0 {
-            1.0
-        } else if d < 0.0 {
-            0.0
-        } else {
-            0.5
-        };
+    if dd.abs() <= 1e-7 * spread.half_range().max(1e-9) {
+        return spread.fraction(0.5 * (d_a + d_b));
     }
-    ((ramp_integral(d_b, rho) - ramp_integral(d_a, rho)) / dd).clamp(0.0, 1.0)
+    ((spread.integral(d_b) - spread.integral(d_a)) / dd).clamp(0.0, 1.0)
+}
+
+/// [`strip_wetted_fraction`] and the centroid of the wetted part along the
+/// chord, as the fraction ξ̄ ∈ [0, 1] of the way from the `d_a` end to the
+/// `d_b` end: with D = d_b − d_a, ξ̄ f = (D R(d_b) − R₂(d_b) + R₂(d_a))/D².
+/// ξ̄ = ½ for a level strip (and when nothing is wetted).
+pub fn strip_wetted_centroid(d_a: f64, d_b: f64, spread: &BoxSpread) -> (f64, f64) {
+    let f = strip_wetted_fraction(d_a, d_b, spread);
+    let dd = d_b - d_a;
+    if f <= 0.0 || dd.abs() <= 1e-7 * spread.half_range().max(1e-9) {
+        return (f, 0.5);
+    }
+    let m1 =
+        (dd * spread.integral(d_b) - spread.integral2(d_b) + spread.integral2(d_a)) / (dd * dd);
+    (f, (m1 / f).clamp(0.0, 1.0))
 }
 
 /// One span strip of a wing.
@@ -257,5 +399,99 @@ pub fn disc_descent(r32: f64, r33: f64) -> (Vector3<f64>, f64) {
         (Vector3::new(0.0, r32 / kappa, r33 / kappa), kappa)
     } else {
         (Vector3::zeros(), 0.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Midpoint-rule mean of `f` over [a, b] with `n` cells.
+    fn mean(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
+        let h = (b - a) / n as f64;
+        (0..n).map(|i| f(a + (i as f64 + 0.5) * h)).sum::<f64>() / n as f64
+    }
+
+    /// The box spread is the exact wetted fraction of a t × Δy rectangle
+    /// under a plane: against a fine grid of the rectangle, for spreads from
+    /// one-dimensional (a ramp) to square (two equal ramps), and its
+    /// integrals are the integrals of the fraction.
+    #[test]
+    fn box_spread_is_the_exact_rectangle_fraction() {
+        let (t, w) = (0.02, 0.1);
+        for (gz, gy) in [
+            (0.77, 0.0),
+            (0.77, 0.04),
+            (0.3, 0.06),
+            (0.5, 0.1),
+            (0.0, 0.3),
+        ] {
+            let sp = BoxSpread::new(gz, t, gy, w);
+            let n = 400;
+            for k in 0..=40 {
+                let d = -0.03 + 0.0015 * k as f64;
+                let mut wet = 0.0;
+                for i in 0..n {
+                    for j in 0..n {
+                        let u = -0.5 * t + (i as f64 + 0.5) * t / n as f64;
+                        let v = -0.5 * w + (j as f64 + 0.5) * w / n as f64;
+                        if d + gz * u + gy * v > 0.0 {
+                            wet += 1.0;
+                        }
+                    }
+                }
+                let exact = wet / (n * n) as f64;
+                let f = sp.fraction(d);
+                assert!((f - exact).abs() < 4e-3, "{gz} {gy} d {d}: {f} vs {exact}");
+                // R and R₂ are the integrals of r and R.
+                let eps = 1e-6;
+                let dr = (sp.integral(d + eps) - sp.integral(d - eps)) / (2.0 * eps);
+                let dr2 = (sp.integral2(d + eps) - sp.integral2(d - eps)) / (2.0 * eps);
+                // (a central difference across a kink is off by ε/(8A) there)
+                assert!((dr - f).abs() < 2e-5, "R' {dr} vs r {f}");
+                assert!((dr2 - sp.integral(d)).abs() < 2e-5, "R2' {dr2} vs R");
+            }
+        }
+    }
+
+    /// Closed-form chord mean and centroid of a strip against the midpoint
+    /// rule along the chord.
+    #[test]
+    fn strip_fraction_and_centroid_are_the_chord_means() {
+        let sp = BoxSpread::new(0.7, 0.02, 0.05, 0.1);
+        for (da, db) in [
+            (-0.02, 0.015),
+            (0.004, -0.011),
+            (-0.001, 0.03),
+            (0.02, 0.025),
+        ] {
+            let (f, xi) = strip_wetted_centroid(da, db, &sp);
+            let d = |x: f64| da + (db - da) * x;
+            let fm = mean(|x| sp.fraction(d(x)), 0.0, 1.0, 20000);
+            let xm = mean(|x| x * sp.fraction(d(x)), 0.0, 1.0, 20000) / fm;
+            assert!((f - fm).abs() < 1e-8, "{f} vs {fm}");
+            assert!((xi - xm).abs() < 1e-7, "{xi} vs {xm}");
+        }
+    }
+
+    /// F₂ is the integral of F, and the slice's axial centroid the
+    /// fraction-weighted mean position along the slice.
+    #[test]
+    fn slice_axial_centroid_is_the_weighted_mean() {
+        for k in 0..=40 {
+            let u = -1.2 + 0.06 * k as f64;
+            let eps = 1e-6;
+            let d2 = (segment_fraction_integral2(u + eps) - segment_fraction_integral2(u - eps))
+                / (2.0 * eps);
+            assert!((d2 - segment_fraction_integral(u)).abs() < 1e-8, "u {u}");
+        }
+        let rho = 0.04;
+        for (da, db) in [(-0.05, 0.03), (0.02, -0.01), (-0.01, 0.005), (0.0, 0.1)] {
+            let u = slice_wetted_axial_centroid(da, db, rho);
+            let d = |x: f64| da + (db - da) * x;
+            let f = |x: f64| segment_fraction(d(x) / rho);
+            let um = mean(|x| x * f(x), 0.0, 1.0, 20000) / mean(f, 0.0, 1.0, 20000);
+            assert!((u - um).abs() < 1e-7, "{da} {db}: {u} vs {um}");
+        }
     }
 }

@@ -206,15 +206,6 @@ pub struct Numerics {
     /// Span strips per wing (`numerics.wingStrips`).
     #[serde(rename = "wingStrips")]
     pub wing_strips: usize,
-    /// Panel mesh of the Froude-Krylov load: panels along the hull (`numerics.panelAxial`).
-    #[serde(rename = "panelAxial")]
-    pub panel_axial: usize,
-    /// Panels around the hull (`numerics.panelAround`).
-    #[serde(rename = "panelAround")]
-    pub panel_around: usize,
-    /// Panels along each wing's span (`numerics.panelSpan`).
-    #[serde(rename = "panelSpan")]
-    pub panel_span: usize,
     /// Relative tolerance of the Dormand-Prince error control (`numerics.rtol`).
     pub rtol: f64,
     /// Absolute tolerance (`numerics.atol`), in state units (m, rad, m/s, rad/s).
@@ -229,9 +220,6 @@ impl Default for Numerics {
         Self {
             hull_slices: 40,
             wing_strips: 6,
-            panel_axial: super::disturbance::panel::RECOMMENDED_N_AXIAL,
-            panel_around: super::disturbance::panel::RECOMMENDED_N_AROUND,
-            panel_span: super::disturbance::panel::RECOMMENDED_N_SPAN,
             rtol: 1e-6,
             atol: 1e-8,
             max_step: 5e-3,
@@ -464,9 +452,6 @@ impl PlantParams {
         let n = &self.numerics;
         count("numerics.hullSlices", n.hull_slices, 1)?;
         count("numerics.wingStrips", n.wing_strips, 1)?;
-        count("numerics.panelAxial", n.panel_axial, 1)?;
-        count("numerics.panelAround", n.panel_around, 3)?;
-        count("numerics.panelSpan", n.panel_span, 1)?;
         positive("numerics.rtol", n.rtol)?;
         positive("numerics.atol", n.atol)?;
         positive("numerics.maxStep", n.max_step)?;

@@ -1,29 +1,33 @@
 //! The plant: state, right-hand side and step (SPEC 3.1, 3.4).
 //!
 //! η̇ = J(η)ν (eq 1, 2);
-//! (M_RB + M_A(η, t)) ν̇ = τ + τ_dist − C_RB(ν)ν − C_A(ν)ν − D(ν)ν − g(η, t).
+//! (M_RB + M_A(η, t)) ν̇ = τ + τ_dist − C_RB(ν)ν − C_A(ν)ν − D(ν)ν − g(η, t) − Ṁ_A⁺ν.
 //!
 //! - M_RB, C_RB: eq 4, 5 (5 with the typo of SPEC 8.2 corrected).
 //! - M_A: strip theory over the wetted hull slices and wing strips
 //!   ([`super::hydro::hydro_state`]); C_A(ν) = m2c(M_A, ν) (Kirchhoff form).
-//! - The Ṁ_A ν momentum term is NOT included: on water exit the momentum of
-//!   the entrained fluid is shed into the wake and the free surface rather than
-//!   given back to the body, and −Ṁ_A ν would push the vehicle out of the water
-//!   with a spurious force proportional to dλ/dt. Without it the equation is
-//!   M(η, t) ν̇ = F, exact for a fully submerged or fully emerged body.
+//! - Ṁ_A⁺ν: the rate-of-added-mass term of the elements whose added mass
+//!   grows (entry: the body gives the water it entrains its momentum, an
+//!   inelastic exchange that conserves (M_RB + M_A)ν and dissipates
+//!   ½νᵀṀ_A⁺ν). Elements whose added mass shrinks (exit) get no term: their
+//!   fluid's momentum is shed into the wake rather than given back, which
+//!   −Ṁ_A ν would do with a spurious push out of the water. Exact for a fully
+//!   submerged or fully emerged body (Ṁ_A = 0 there). docs/plant-model.md.
 //! - D(ν)ν: hull drag, wing lift and drag, linear damping (hydro.rs).
 //! - g(η, t): weight at r_g and buoyancy ρ_w g ∇λ at the centroid of the part
-//!   below the local (wave) surface. The wave-induced buoyancy change (the
-//!   wetted volume following ζ) is in g, NOT in `disturbance`.
+//!   below the local (wave) surface: the volume integral of −∇(ρ_w g z)
+//!   over that part.
 //! - τ_dist (the `disturbance` output): the sum of the enabled synthetic load
-//!   (eq 30 × scale), wind (eq 6 × emerged fraction 1 − λ) and the wave
-//!   Froude-Krylov load (eq 10, 11: dynamic pressure of eq 9 integrated over
-//!   the wetted panels), body axes, about the body origin.
+//!   (eq 30 × scale), wind (eq 6 × emerged fraction 1 − λ) and the wave load:
+//!   the volume integral of −∇p_dyn (eq 9) over the same wetted part, i.e.
+//!   the Froude–Krylov load of eq 10, 11 over the wetted surface closed at
+//!   the waterline. Buoyancy plus wave load is the linear total-pressure
+//!   load; the wave's change of the wetted volume is in g, its dynamic
+//!   pressure in τ_dist, each counted once. Body axes, about the body origin.
 
 use nalgebra::{Matrix3, Matrix6, SVector, Vector3, Vector6};
 use serde::{Deserialize, Serialize};
 
-use super::disturbance::panel::{PanelMesh, SurfaceSpec};
 use super::disturbance::synthetic::eq30;
 use super::disturbance::waves::AiryWave;
 use super::disturbance::wind;
@@ -80,64 +84,46 @@ pub struct Evaluation {
     pub mass_matrix: Matrix6<f64>,
     /// M_A(η, t).
     pub added_mass: Matrix6<f64>,
-    /// F = −C_RB(ν)ν − C_A(ν)ν − D(ν)ν − g(η): the generalized force besides τ and τ_dist.
+    /// F = −C_RB(ν)ν − C_A(ν)ν − D(ν)ν − g(η) − Ṁ_A⁺ν: the generalized force besides τ and τ_dist.
     pub generalized_forces: Vector6<f64>,
     /// g(η, t), the restoring vector (weight and buoyancy), as it enters the left-hand side.
     pub restoring: Vector6<f64>,
     /// −D(ν)ν (drag, wing lift and drag, linear damping).
     pub damping: Vector6<f64>,
+    /// −Ṁ_A⁺ν, the momentum given to the water entrained on entry (part of
+    /// `generalized_forces`).
+    pub entry_momentum: Vector6<f64>,
     /// Buoyancy B = ρ_w g ∇ λ, N.
     pub buoyancy: f64,
     /// Centre of buoyancy r_b in body axes (S₁/(∇λ)); zero when λ = 0.
     pub center_of_buoyancy: Vector3<f64>,
 }
 
-/// The plant model: parameters and the precomputed geometry and panel mesh.
+/// The plant model: parameters and the precomputed geometry.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Plant {
     params: PlantParams,
     geometry: VehicleGeometry,
     m_rb: Matrix6<f64>,
     wave: Option<AiryWave>,
-    mesh: Option<PanelMesh>,
 }
 
 impl Plant {
     /// Validate `params` and precompute the geometry (and, with waves on, the
-    /// Airy wave and the panel mesh of the Froude-Krylov integral).
+    /// Airy wave).
     pub fn new(params: PlantParams) -> Result<Self, ParamError> {
         params.validate()?;
         let geometry = VehicleGeometry::new(&params);
         let m_rb = m_rb(&params.vehicle);
-        let (wave, mesh) = if params.waves.enabled {
-            let v = &params.vehicle;
-            let n = &params.numerics;
-            let spec = SurfaceSpec {
-                radius: v.radius,
-                l_u: v.l_u,
-                l_d: v.l_d,
-                wing_span: v.wing_span,
-                wing_chord: v.wing_chord,
-                wing_thickness: v.wing_thickness,
-                wing_x: v.wing_x,
-                wing_z: v.wing_z,
-                n_axial: n.panel_axial,
-                n_around: n.panel_around,
-                n_span: n.panel_span,
-            };
-            (
-                Some(AiryWave::new(&params.waves, params.environment.gravity)),
-                Some(PanelMesh::new(&spec)),
-            )
-        } else {
-            (None, None)
-        };
+        let wave = params
+            .waves
+            .enabled
+            .then(|| AiryWave::new(&params.waves, params.environment.gravity));
         Ok(Self {
             params,
             geometry,
             m_rb,
             wave,
-            mesh,
         })
     }
 
@@ -199,8 +185,8 @@ impl Plant {
         self.m_rb + self.hydro(t, eta, &Vector6::zeros()).added_mass
     }
 
-    /// F(x, t) = −C_RB(ν)ν − C_A(ν)ν − D(ν)ν − g(η, t) (D includes wing lift),
-    /// so that M(η, t) ν̇ = τ + τ_dist + F.
+    /// F(x, t) = −C_RB(ν)ν − C_A(ν)ν − D(ν)ν − g(η, t) − Ṁ_A⁺ν (D includes wing
+    /// lift), so that M(η, t) ν̇ = τ + τ_dist + F.
     pub fn generalized_forces(&self, t: f64, x: &State) -> Vector6<f64> {
         let (eta, nu) = split(x);
         let r = rotation(eta[3], eta[4], eta[5]);
@@ -212,28 +198,24 @@ impl Plant {
     fn forces_of(&self, hs: &HydroState, r: &Matrix3<f64>, nu: &Vector6<f64>) -> Vector6<f64> {
         let crb = c_rb(&self.params.vehicle, nu) * nu;
         let ca = coriolis_vector(&hs.added_mass, nu);
-        -crb - ca + hs.damping - self.restoring_of(hs, r)
+        -crb - ca + hs.damping + hs.entry_momentum - self.restoring_of(hs, r)
     }
 
-    /// τ_dist at (t, x) with the given λ (see the module doc for its content).
+    /// τ_dist at (t, x) of a hydro state (see the module doc for its content).
     fn disturbance_of(
         &self,
         t: f64,
-        pos: &Vector3<f64>,
         r: &Matrix3<f64>,
         nu: &Vector6<f64>,
-        lambda: f64,
+        hs: &HydroState,
     ) -> Vector6<f64> {
         let p = &self.params;
-        let mut d = Vector6::zeros();
+        let mut d = hs.wave_load;
         if p.synthetic.enabled {
             d += eq30(t, p.synthetic.scale);
         }
         if p.wind.enabled {
-            d += wind::load(&p.wind, nu, r, 1.0 - lambda);
-        }
-        if let (Some(wave), Some(mesh)) = (self.wave.as_ref(), self.mesh.as_ref()) {
-            d += mesh.froude_krylov(wave, pos, r, t, p.environment.rho_water);
+            d += wind::load(&p.wind, nu, r, 1.0 - hs.immersion);
         }
         d
     }
@@ -247,8 +229,8 @@ impl Plant {
         let restoring = self.restoring_of(&hs, &r);
         let crb = c_rb(&self.params.vehicle, &nu) * nu;
         let ca = coriolis_vector(&hs.added_mass, &nu);
-        let forces = -crb - ca + hs.damping - restoring;
-        let dist = self.disturbance_of(t, &pos, &r, &nu, hs.immersion);
+        let forces = -crb - ca + hs.damping + hs.entry_momentum - restoring;
+        let dist = self.disturbance_of(t, &r, &nu, &hs);
         let m = self.m_rb + hs.added_mass;
         let rhs = tau + dist + forces;
         let nu_dot = match m.cholesky() {
@@ -284,6 +266,7 @@ impl Plant {
             generalized_forces: forces,
             restoring,
             damping: hs.damping,
+            entry_momentum: hs.entry_momentum,
             buoyancy,
             center_of_buoyancy,
         }

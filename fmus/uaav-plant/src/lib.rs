@@ -310,9 +310,6 @@ uaav::vehicle_parameters!(declare_variables!([
         (real, "initial.nu.q", Fixed, "rad/s", None, None, "Initial pitch rate", [initial.nu[4]]),
         (real, "initial.nu.r", Fixed, "rad/s", None, None, "Initial yaw rate", [initial.nu[5]]),
         // --- numerics ----------------------------------------------------------
-        (count, "numerics.panelAxial", 1, "Froude-Krylov panel mesh: panels along the hull", [numerics.panel_axial]),
-        (count, "numerics.panelAround", 3, "Froude-Krylov panel mesh: panels around the hull", [numerics.panel_around]),
-        (count, "numerics.panelSpan", 1, "Froude-Krylov panel mesh: panels along each wing's span", [numerics.panel_span]),
         (real, "numerics.rtol", Fixed, "1", Some(0.0), None, "Relative tolerance of the Dormand-Prince 5(4) integrator", [numerics.rtol]),
         (real, "numerics.atol", Fixed, "1", Some(0.0), None, "Absolute tolerance of the integrator, in state units", [numerics.atol]),
         (real, "numerics.maxStep", Fixed, "s", Some(0.0), None, "Largest internal integration step", [numerics.max_step]),

@@ -14,7 +14,7 @@
 //! factor is e^{−k max(z, 0)}. This is continuous at z = 0, and it makes the
 //! linear total pressure ρ g z + p_dyn vanish exactly on a crest's free
 //! surface (−ρgζ + ρgζ = 0); under a trough the residual is O(k ζ_a²).
-use nalgebra::Vector3;
+use nalgebra::{Complex, Vector3};
 use serde::{Deserialize, Serialize};
 
 /// Parameters of the regular wave.
@@ -103,6 +103,63 @@ impl AiryWave {
     /// extrapolation in z above the mean surface (module doc).
     pub fn dynamic_pressure(&self, x: f64, y: f64, z: f64, t: f64, rho: f64) -> f64 {
         -rho * self.g * self.amplitude * self.depth_factor(z) * self.phase(x, y, t).cos()
+    }
+
+    /// ∇p_dyn of eq 9 at NED point (x, y, z), Pa/m: with θ the phase and E the
+    /// depth factor,
+    /// ∂p/∂x = −ρ g ζ_a k E sin θ cos β, ∂p/∂y = −ρ g ζ_a k E sin θ sin β,
+    /// ∂p/∂z = ρ g ζ_a k e^{−kz} cos θ below the mean surface (z > 0) and 0
+    /// above it (the constant extrapolation of the module doc). The horizontal
+    /// part is −ρ g ∇ζ times E.
+    pub fn pressure_gradient(&self, x: f64, y: f64, z: f64, t: f64, rho: f64) -> Vector3<f64> {
+        let (s, c) = self.phase(x, y, t).sin_cos();
+        let e = self.depth_factor(z);
+        let a = rho * self.g * self.amplitude * self.k;
+        let h = -a * e * s;
+        Vector3::new(
+            h * self.cos_beta,
+            h * self.sin_beta,
+            if z > 0.0 { a * e * c } else { 0.0 },
+        )
+    }
+
+    /// The dynamic pressure as a complex exponential, p_dyn = Re P with
+    /// P = −ρ g ζ_a e^{−k max(z,0)} e^{iθ}, and the complex wave vector w with
+    /// ∂P/∂x_j = w_j P: w = (−ik cos β, −ik sin β, −k) below the mean surface
+    /// (z > 0) and (−ik cos β, −ik sin β, 0) above it. Every derivative of
+    /// p_dyn follows: ∇p = Re(w P), ∂²p/∂x_i∂x_j = Re(w_i w_j P), …
+    pub fn complex_pressure(
+        &self,
+        x: f64,
+        y: f64,
+        z: f64,
+        t: f64,
+        rho: f64,
+    ) -> (Complex<f64>, [Complex<f64>; 3]) {
+        let (s, c) = self.phase(x, y, t).sin_cos();
+        let a = -rho * self.g * self.amplitude * self.depth_factor(z);
+        let ik = Complex::new(0.0, -self.k);
+        let w = [
+            ik * self.cos_beta,
+            ik * self.sin_beta,
+            Complex::new(if z > 0.0 { -self.k } else { 0.0 }, 0.0),
+        ];
+        (Complex::new(a * c, a * s), w)
+    }
+
+    /// ζ, its rate along a point moving with NED velocity `v` and its slope:
+    /// dζ/dt = ∂ζ/∂t + ∇ζ·v with ∂ζ/∂t = ζ_a ω sin θ and
+    /// ∇ζ = −ζ_a k sin θ (cos β, sin β). Returns (ζ, dζ/dt, ∂ζ/∂x, ∂ζ/∂y).
+    pub fn surface_at(&self, x: f64, y: f64, t: f64, v: &Vector3<f64>) -> (f64, f64, f64, f64) {
+        let (s, c) = self.phase(x, y, t).sin_cos();
+        let g = -self.amplitude * self.k * s;
+        let (gx, gy) = (g * self.cos_beta, g * self.sin_beta);
+        (
+            -self.amplitude * c,
+            self.amplitude * self.omega * s + gx * v.x + gy * v.y,
+            gx,
+            gy,
+        )
     }
 
     /// Orbital velocity ∇Φ of eq 7 in NED, m/s:
