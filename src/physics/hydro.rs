@@ -237,7 +237,17 @@ fn wave_part(
     };
     let mut force = mask(field(nalgebra::Complex::new(part.vol, 0.0)));
     let mut extra = Vector3::zeros();
+    // Below the mean surface p_dyn is harmonic: Σₘ (eₘ·w)² = w·w = 0 and
+    // Σₘ eₘ × ∂_{eₘ}G = 0 over the orthonormal eₘ, so a common part of the
+    // three moments drops out (one direction fewer; none left for the
+    // isotropic cross-section of a whole disc).
+    let shift = if w[2].re != 0.0 {
+        part.second[2].0
+    } else {
+        0.0
+    };
     for (sm, em) in part.second {
+        let sm = sm - shift;
         if sm == 0.0 {
             continue;
         }
@@ -435,12 +445,19 @@ pub fn hydro_state(
                     f,
                     m1,
                 );
-                if d_prev.d_calm == d_prev.d && d_next.d_calm == d_next.d {
+                let (da, db) = (d_prev.d_calm, d_next.d_calm);
+                let same = da == d_prev.d && db == d_next.d;
+                let fc = if same {
+                    f
+                } else {
+                    slice_wetted_fraction(da, db, rho_disc)
+                };
+                if same || (f >= 1.0 && fc >= 1.0) {
+                    // One region for every component (wetted only below the
+                    // calm surface, or wholly below both surfaces).
                     wave_load += wave_part(wave, pos, r_bn, t, rho_w, &wet, Components::All);
                 } else {
                     wave_load += wave_part(wave, pos, r_bn, t, rho_w, &wet, Components::Horizontal);
-                    let (da, db) = (d_prev.d_calm, d_next.d_calm);
-                    let fc = slice_wetted_fraction(da, db, rho_disc);
                     if fc > 0.0 {
                         let m1c = slice_segment_moment(da, db, rho_disc, radius);
                         let calm =
@@ -519,7 +536,23 @@ pub fn hydro_state(
             if f > 0.0 {
                 s1 += r * (vol * f);
                 add_rank_one(&mut m_a, m_strip * f, &h);
-                if let Some(wave) = ctx.wave {
+                let whole = f >= 1.0
+                    && ((d_te.d_calm == d_te.d && d_le.d_calm == d_le.d)
+                        || strip_wetted_fraction(d_te.d_calm, d_le.d_calm, &spread_calm) >= 1.0);
+                if let (Some(wave), true) = (ctx.wave, whole) {
+                    // Wholly wetted below the calm surface: the box itself,
+                    // with its second moments.
+                    let part = WetPart {
+                        vol,
+                        centroid: r,
+                        second: [
+                            (vol * c * c / 12.0, Vector3::x()),
+                            (vol * strip.dy * strip.dy / 12.0, Vector3::y()),
+                            (vol * th * th / 12.0, Vector3::z()),
+                        ],
+                    };
+                    wave_load += wave_part(wave, pos, r_bn, t, rho_w, &part, Components::All);
+                } else if let Some(wave) = ctx.wave {
                     // The chord in CHORD_SEGMENTS pieces (the depth is linear
                     // along it), each with its own wetted part and centroid:
                     // the pressure gradient varies along the chord (k c).

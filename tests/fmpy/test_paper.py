@@ -15,7 +15,7 @@ from conftest import ROOT, target_dir
 # |e_z| (m), |e_theta| (rad) after 0.5 s with the paper's observer.
 SCENARIO_CLAIMS = {
     "default": (0.899, 1.801, (0.40e-3, 2.9e-3, 1.8e-4)),
-    "physical": (0.862, 1.821, (8.4e-3, 2.9e-3, 4.4e-3)),
+    "physical": (0.864, 1.821, (8.3e-3, 3.4e-3, 4.3e-3)),
     "mismatch": (0.899, 1.801, (0.23e-3, 3.2e-3, 2.2e-4)),
 }
 FIGURES = ["trajectory_3d.png", "tracking_xyh.png", "tracking_theta.png", "observer_X.png",

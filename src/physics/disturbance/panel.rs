@@ -1,5 +1,13 @@
 //! Panel mesh of the hull and wing surface, and the Froude-Krylov load of
-//! eq 10, 11.
+//! eq 10, 11 as printed: the dynamic pressure over the wetted surface.
+//!
+//! The plant does not use it: for a body that pierces the surface, the open
+//! wetted surface counts the wave's change of buoyancy a second time (the
+//! waterline lid's ρgζA_wp); the plant integrates −∇p_dyn over the wetted
+//! volume instead ([`crate::physics::hydro::hydro_state`],
+//! docs/disturbances.md "One wave load"). For a submerged body the wetted
+//! surface is closed and both agree, which the tests check: this mesh is the
+//! independent surface discretization of the same load.
 //!
 //! The surface is a union of three closed polyhedra, each a set of
 //! structured patches of flat triangular panels:
