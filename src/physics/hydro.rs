@@ -131,7 +131,7 @@ pub struct HydroContext<'a> {
 }
 
 /// A point's depth below the local free surface and below the calm surface,
-/// and the rates of both, for a point moving with NED velocity `v`.
+/// and what its rate needs.
 #[derive(Debug, Clone, Copy)]
 struct PointDepth {
     /// d = z + ζ(x, y, t): positive when wetted.
@@ -139,25 +139,33 @@ struct PointDepth {
     /// min(z, d): positive when below both the free and the calm surface
     /// (where the wave's pressure decays with depth).
     d_calm: f64,
-    /// ḋ.
-    rate: f64,
+    /// ∂ζ/∂t at the point.
+    zeta_t: f64,
     /// ∇d in NED: (∂ζ/∂x, ∂ζ/∂y, 1).
     grad: Vector3<f64>,
 }
 
-impl HydroContext<'_> {
-    /// [`PointDepth`] of NED point `p` moving with NED velocity `v` at `t`.
+impl PointDepth {
+    /// ḋ for the point moving with NED velocity `v`: ∂ζ/∂t + ∇d·v.
     #[inline]
-    fn depth(&self, p: &Vector3<f64>, v: &Vector3<f64>, t: f64) -> PointDepth {
-        let (zeta, zeta_rate, gx, gy) = match self.wave {
-            Some(w) => w.surface_at(p.x, p.y, t, v),
+    fn rate(&self, v: &Vector3<f64>) -> f64 {
+        self.zeta_t + self.grad.dot(v)
+    }
+}
+
+impl HydroContext<'_> {
+    /// [`PointDepth`] of NED point `p` at `t`.
+    #[inline]
+    fn depth(&self, p: &Vector3<f64>, t: f64) -> PointDepth {
+        let (zeta, zeta_t, gx, gy) = match self.wave {
+            Some(w) => w.surface_at(p.x, p.y, t),
             None => (0.0, 0.0, 0.0, 0.0),
         };
         let d = p.z + zeta;
         PointDepth {
             d,
             d_calm: d.min(p.z),
-            rate: v.z + zeta_rate,
+            zeta_t,
             grad: Vector3::new(gx, gy, 1.0),
         }
     }
@@ -395,10 +403,8 @@ pub fn hydro_state(
     let mut entry = Vector6::zeros();
 
     // Hull slices.
-    let station = |s: f64| {
-        let b = Vector3::new(s, 0.0, 0.0);
-        ctx.depth(&(pos + axis * s), &velocity(&b), t)
-    };
+    let station = |s: f64| ctx.depth(&(pos + axis * s), t);
+    let station_rate = |s: f64, d: &PointDepth| d.rate(&velocity(&Vector3::new(s, 0.0, 0.0)));
     let mut s_prev = g.stations[0];
     let mut d_prev = station(s_prev);
     for &s_next in &g.stations[1..] {
@@ -472,26 +478,30 @@ pub fn hydro_state(
             // Rate of the wetted fraction along the motion, central difference
             // (the disc's tilt changes with the attitude; the slow change of
             // the wave's slope is left out).
-            let dt = rate_step(&[d_prev.rate, d_next.rate, rho_disc_rate]);
-            let at = |k: f64| {
-                slice_wetted_fraction(
-                    d_prev.d + k * dt * d_prev.rate,
-                    d_next.d + k * dt * d_next.rate,
-                    (rho_w_disc + k * dt * rho_disc_rate).max(0.0),
-                )
-            };
-            let f_rate = (at(1.0) - at(-1.0)) / (2.0 * dt);
-            if f_rate > 0.0 {
-                // (ṁ)⁺ along the slice's added-mass directions (the terms of
-                // m_a above with mc → ρ_w vol ḟ).
-                let md = rho_w * vol * f_rate;
-                let s2 = s * s + ds * ds / 12.0;
-                let (hy, hz) = (nu[1] + s * nu[5], nu[2] - s * nu[4]);
-                entry[0] -= v.added_mass_surge * md * nu[0];
-                entry[1] -= md * hy;
-                entry[2] -= md * hz;
-                entry[4] -= md * (s2 * nu[4] - s * nu[2]);
-                entry[5] -= md * (s2 * nu[5] + s * nu[1]);
+            let (ra, rb) = (station_rate(s_prev, &d_prev), station_rate(s_next, &d_next));
+            if ra.max(rb) > -rho_disc_rate.abs() {
+                // (Otherwise every point of the slice rises: it cannot wet more.)
+                let dt = rate_step(&[ra, rb, rho_disc_rate]);
+                let at = |k: f64| {
+                    slice_wetted_fraction(
+                        d_prev.d + k * dt * ra,
+                        d_next.d + k * dt * rb,
+                        (rho_w_disc + k * dt * rho_disc_rate).max(0.0),
+                    )
+                };
+                let f_rate = (at(1.0) - at(-1.0)) / (2.0 * dt);
+                if f_rate > 0.0 {
+                    // (ṁ)⁺ along the slice's added-mass directions (the terms of
+                    // m_a above with mc → ρ_w vol ḟ).
+                    let md = rho_w * vol * f_rate;
+                    let s2 = s * s + ds * ds / 12.0;
+                    let (hy, hz) = (nu[1] + s * nu[5], nu[2] - s * nu[4]);
+                    entry[0] -= v.added_mass_surge * md * nu[0];
+                    entry[1] -= md * hy;
+                    entry[2] -= md * hz;
+                    entry[4] -= md * (s2 * nu[4] - s * nu[2]);
+                    entry[5] -= md * (s2 * nu[5] + s * nu[1]);
+                }
             }
         }
         let rho = rho_w * f + rho_a * e;
@@ -516,8 +526,8 @@ pub fn hydro_state(
         for strip in &g.strips {
             let le = Vector3::new(g.wing_x + 0.5 * c, strip.y, g.wing_z);
             let te = Vector3::new(g.wing_x - 0.5 * c, strip.y, g.wing_z);
-            let d_le = ctx.depth(&(pos + r_bn * le), &velocity(&le), t);
-            let d_te = ctx.depth(&(pos + r_bn * te), &velocity(&te), t);
+            let d_le = ctx.depth(&(pos + r_bn * le), t);
+            let d_te = ctx.depth(&(pos + r_bn * te), t);
             let (b32, b33) = if ctx.wave.is_some() {
                 cross_gradient(r_bn, &((d_le.grad + d_te.grad) * 0.5))
             } else {
@@ -595,23 +605,22 @@ pub fn hydro_state(
                 // The cross-section's spread changes with the attitude (the
                 // slow change of the wave's slope is left out).
                 let spread_rate = 0.5 * (r33_rate.abs() * th + r32_rate.abs() * strip.dy);
-                let dt = rate_step(&[d_te.rate, d_le.rate, spread_rate]);
-                let at = |k: f64| {
-                    let sp = BoxSpread::new(
-                        b33 + k * dt * r33_rate,
-                        th,
-                        b32 + k * dt * r32_rate,
-                        strip.dy,
-                    );
-                    strip_wetted_fraction(
-                        d_te.d + k * dt * d_te.rate,
-                        d_le.d + k * dt * d_le.rate,
-                        &sp,
-                    )
-                };
-                let f_rate = (at(1.0) - at(-1.0)) / (2.0 * dt);
-                if f_rate > 0.0 {
-                    entry -= h * (m_strip * f_rate * h.dot(nu));
+                let (r_te, r_le) = (d_te.rate(&velocity(&te)), d_le.rate(&velocity(&le)));
+                if r_te.max(r_le) > -spread_rate {
+                    let dt = rate_step(&[r_te, r_le, spread_rate]);
+                    let at = |k: f64| {
+                        let sp = BoxSpread::new(
+                            b33 + k * dt * r33_rate,
+                            th,
+                            b32 + k * dt * r32_rate,
+                            strip.dy,
+                        );
+                        strip_wetted_fraction(d_te.d + k * dt * r_te, d_le.d + k * dt * r_le, &sp)
+                    };
+                    let f_rate = (at(1.0) - at(-1.0)) / (2.0 * dt);
+                    if f_rate > 0.0 {
+                        entry -= h * (m_strip * f_rate * h.dot(nu));
+                    }
                 }
             }
             let rho = rho_w * f + rho_a * e;

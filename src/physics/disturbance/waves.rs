@@ -147,18 +147,18 @@ impl AiryWave {
         (Complex::new(a * c, a * s), w)
     }
 
-    /// ζ, its rate along a point moving with NED velocity `v` and its slope:
-    /// dζ/dt = ∂ζ/∂t + ∇ζ·v with ∂ζ/∂t = ζ_a ω sin θ and
-    /// ∇ζ = −ζ_a k sin θ (cos β, sin β). Returns (ζ, dζ/dt, ∂ζ/∂x, ∂ζ/∂y).
-    pub fn surface_at(&self, x: f64, y: f64, t: f64, v: &Vector3<f64>) -> (f64, f64, f64, f64) {
+    /// ζ, its local rate and its slope at (x, y, t): ζ = −ζ_a cos θ,
+    /// ∂ζ/∂t = ζ_a ω sin θ, ∇ζ = −ζ_a k sin θ (cos β, sin β). Returns
+    /// (ζ, ∂ζ/∂t, ∂ζ/∂x, ∂ζ/∂y); along a point moving with NED velocity v,
+    /// dζ/dt = ∂ζ/∂t + ∇ζ·v.
+    pub fn surface_at(&self, x: f64, y: f64, t: f64) -> (f64, f64, f64, f64) {
         let (s, c) = self.phase(x, y, t).sin_cos();
         let g = -self.amplitude * self.k * s;
-        let (gx, gy) = (g * self.cos_beta, g * self.sin_beta);
         (
             -self.amplitude * c,
-            self.amplitude * self.omega * s + gx * v.x + gy * v.y,
-            gx,
-            gy,
+            self.amplitude * self.omega * s,
+            g * self.cos_beta,
+            g * self.sin_beta,
         )
     }
 
