@@ -136,7 +136,7 @@
       <Integer min="1" max="3"/>
     </ScalarVariable>
     <!-- index 17 -->
-    <ScalarVariable name="disturbance.X" valueReference="16" description="Applied disturbance, surge force: synthetic (eq 30) + wind (eq 6) + wave Froude-Krylov (eq 10)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="disturbance.X" valueReference="16" description="Applied disturbance, surge force: synthetic (eq 30) + wind (eq 6) + wave load (Froude-Krylov, eq 10, over the wetted surface closed at the waterline)" causality="output" variability="continuous" initial="calculated">
       <Real unit="N"/>
     </ScalarVariable>
     <!-- index 18 -->

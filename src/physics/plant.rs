@@ -76,7 +76,8 @@ pub struct Evaluation {
     pub immersion: f64,
     /// Phase from λ.
     pub phase: Phase,
-    /// τ_dist: synthetic (eq 30) + wind (eq 6 × (1 − λ)) + Froude-Krylov (eq 10, 11), body axes, N and N·m.
+    /// τ_dist: synthetic (eq 30) + wind (eq 6 × (1 − λ)) + the wave load (eq 10, 11 closed at the
+    /// waterline: −∫∇p_dyn dV over the wetted volume), body axes, N and N·m.
     pub disturbance: Vector6<f64>,
     /// ζ at the body origin (positive up), m; 0 in calm water.
     pub wave_elevation: f64,

@@ -250,7 +250,7 @@ macro_rules! declare_variables {
             value: Value::Integer { min: Some(Phase::Submerged as i32), max: Some(Phase::Air as i32), get: |m| m.phase, set: None },
             depends_on: &[],
         },
-        output!("disturbance.X", "N", "Applied disturbance, surge force: synthetic (eq 30) + wind (eq 6) + wave Froude-Krylov (eq 10)", |m| m.disturbance[0]),
+        output!("disturbance.X", "N", "Applied disturbance, surge force: synthetic (eq 30) + wind (eq 6) + wave load (Froude-Krylov, eq 10, over the wetted surface closed at the waterline)", |m| m.disturbance[0]),
         output!("disturbance.Y", "N", "Applied disturbance, sway force", |m| m.disturbance[1]),
         output!("disturbance.Z", "N", "Applied disturbance, heave force", |m| m.disturbance[2]),
         output!("disturbance.K", "N.m", "Applied disturbance, roll moment about the body origin", |m| m.disturbance[3]),
