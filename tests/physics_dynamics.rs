@@ -1,6 +1,8 @@
 //! Dynamics of the plant (SPEC 3.1, 3.2): equilibrium, free fall, energy,
 //! open-loop stability and the three phases under constant thrust.
+mod physics_common;
 use nalgebra::{Vector3, Vector6};
+use physics_common::inviscid;
 use std::f64::consts::FRAC_PI_2;
 use uaav::physics::{Phase, Plant, PlantParams, State};
 
@@ -9,18 +11,6 @@ fn quiet_params() -> PlantParams {
     let mut p = PlantParams::default();
     p.synthetic.enabled = false;
     p
-}
-
-/// Damping, lift and drag switched off.
-fn inviscid(p: &mut PlantParams) {
-    let v = &mut p.vehicle;
-    v.cd_axial = 0.0;
-    v.cd_crossflow = 0.0;
-    v.wing_cd0 = 0.0;
-    v.wing_cd90 = 0.0;
-    v.wing_lift_scale = 0.0;
-    v.linear_damping_water = [0.0; 6];
-    v.linear_damping_air = [0.0; 6];
 }
 
 fn run(plant: &Plant, x: &mut State, t_end: f64, h: f64, tau: &Vector6<f64>) {

@@ -11,7 +11,9 @@
 //!
 //! `cargo test --release --test physics_surface -- --nocapture --test-threads 1`
 //! prints every figure the docs quote.
+mod physics_common;
 use nalgebra::{Matrix3, Vector3, Vector6};
+use physics_common::inviscid;
 use std::f64::consts::PI;
 use std::sync::OnceLock;
 use uaav::physics::disturbance::panel::{PanelMesh, SurfaceSpec};
@@ -406,13 +408,7 @@ fn symmetric_undamped() -> Plant {
     v.l_d = 0.5 * length;
     v.wing_x = 0.0;
     v.z_g = 0.0;
-    v.cd_axial = 0.0;
-    v.cd_crossflow = 0.0;
-    v.wing_cd0 = 0.0;
-    v.wing_cd90 = 0.0;
-    v.wing_lift_scale = 0.0;
-    v.linear_damping_water = [0.0; 6];
-    v.linear_damping_air = [0.0; 6];
+    inviscid(&mut p);
     Plant::new(p).unwrap()
 }
 

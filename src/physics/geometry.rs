@@ -34,6 +34,18 @@ use super::params::PlantParams;
 /// (error ≤ |Δu|^1.5, below the round-off of the closed form there).
 const FLAT_SLICE_DU: f64 = 1e-6;
 
+/// Wetted fraction of a level element with no depth spread at depth d:
+/// 1 below the surface, 0 above, ½ on it.
+fn step_fraction(d: f64) -> f64 {
+    if d > 0.0 {
+        1.0
+    } else if d < 0.0 {
+        0.0
+    } else {
+        0.5
+    }
+}
+
 /// Wetted area fraction of a circle whose centre is at depth u radii-of-depth
 /// (u = d_c/(κR)): f(u) = (acos(−u) + u√(1−u²))/π for |u| < 1, 0 below, 1 above.
 pub fn segment_fraction(u: f64) -> f64 {
@@ -83,14 +95,7 @@ pub fn slice_wetted_fraction(d_a: f64, d_b: f64, rho: f64) -> f64 {
     }
     if dd == 0.0 {
         // rho == 0 and level: a horizontal disc at one depth.
-        let d = d_a;
-        return if d > 0.0 {
-            1.0
-        } else if d < 0.0 {
-            0.0
-        } else {
-            0.5
-        };
+        return step_fraction(d_a);
     }
     let g = (submerged_ramp_integral(d_b, rho) - submerged_ramp_integral(d_a, rho)) / dd;
     g.clamp(0.0, 1.0)
@@ -210,13 +215,7 @@ impl BoxSpread {
     pub fn fraction(&self, d: f64) -> f64 {
         let (a, b) = (self.wide, self.narrow);
         if a <= 0.0 {
-            return if d > 0.0 {
-                1.0
-            } else if d < 0.0 {
-                0.0
-            } else {
-                0.5
-            };
+            return step_fraction(d);
         }
         if d > 0.0 {
             return 1.0 - self.fraction(-d);

@@ -1,6 +1,21 @@
-//! Helpers shared by the physics tests: a small deterministic PRNG and the
-//! paper's reference trajectory (eq 31).
+//! Helpers shared by the physics tests: a small deterministic PRNG, the
+//! paper's reference trajectory (eq 31) and an inviscid vehicle.
 #![allow(dead_code)]
+
+use uaav::physics::PlantParams;
+
+/// Damping, lift and drag switched off: only weight, buoyancy, added mass
+/// (and the entry term) act.
+pub fn inviscid(p: &mut PlantParams) {
+    let v = &mut p.vehicle;
+    v.cd_axial = 0.0;
+    v.cd_crossflow = 0.0;
+    v.wing_cd0 = 0.0;
+    v.wing_cd90 = 0.0;
+    v.wing_lift_scale = 0.0;
+    v.linear_damping_water = [0.0; 6];
+    v.linear_damping_air = [0.0; 6];
+}
 
 /// xorshift64* generator, deterministic, for random-input property tests.
 pub struct Rng(u64);
