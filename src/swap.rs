@@ -133,12 +133,12 @@ struct Unit {
 
 fn describe(v: &ScalarVariable) -> String {
     let causality = match v.causality {
-        Causality::Input => "input",
-        Causality::Output => "output",
-        Causality::Parameter => "parameter",
-        Causality::CalculatedParameter => "calculated parameter",
-        Causality::Local => "local variable",
-        Causality::Independent => "independent variable",
+        Some(Causality::Input) => "input",
+        Some(Causality::Output) => "output",
+        Some(Causality::Parameter) => "parameter",
+        Some(Causality::CalculatedParameter) => "calculated parameter",
+        Some(Causality::Local) => "local variable",
+        None => "independent variable",
     };
     match &v.unit {
         Some(u) => format!("a {} {causality} `{}` [{u}]", v.var_type, v.name),
@@ -148,7 +148,7 @@ fn describe(v: &ScalarVariable) -> String {
 
 /// Up to three names of `md` with causality `want` closest to `name`.
 fn closest(md: &ModelDescription, name: &str, want: Causality) -> Vec<String> {
-    md.closest(name, |v| v.causality == want)
+    md.closest(name, |v| v.causality == Some(want))
 }
 
 fn grouped_str(names: &[&str]) -> String {
@@ -220,7 +220,7 @@ fn check_end(
     } else {
         "input"
     };
-    if v.causality != wanted {
+    if v.causality != Some(wanted) {
         problems.push(format!(
             "{connection}: {fmu} has {} where the connection needs an {role}",
             describe(v)
@@ -402,7 +402,7 @@ pub fn swap(config: &SwapConfig) -> Result<Swapped, SwapError> {
                     .md
                     .variables
                     .iter()
-                    .filter(|v| v.causality == wanted)
+                    .filter(|v| v.causality == Some(wanted))
                     .map(|v| v.name.as_str())
                     .collect();
                 problems.push(format!(
@@ -579,7 +579,9 @@ pub fn swap(config: &SwapConfig) -> Result<Swapped, SwapError> {
                 .md
                 .variables
                 .iter()
-                .filter(|v| v.causality == Causality::Parameter && v.name.starts_with("nominal."))
+                .filter(|v| {
+                    v.causality == Some(Causality::Parameter) && v.name.starts_with("nominal.")
+                })
                 .collect();
             if nominal.is_empty() {
                 continue;

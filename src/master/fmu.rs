@@ -195,7 +195,7 @@ impl Slave {
         let bad = |m: String| MasterError::Setup(format!("--set {}.{var}={value}: {m}", self.name));
         let (_, v) = self.md.variable(var).ok_or_else(|| {
             let near = self.md.closest(var, |v| {
-                matches!(v.causality, Causality::Parameter | Causality::Input)
+                matches!(v.causality, Some(Causality::Parameter | Causality::Input))
             });
             let hint = if near.is_empty() {
                 String::new()
@@ -211,7 +211,7 @@ impl Slave {
             };
             bad(format!("{} has no variable {var}{hint}", self.name))
         })?;
-        if !matches!(v.causality, Causality::Parameter | Causality::Input) {
+        if !matches!(v.causality, Some(Causality::Parameter | Causality::Input)) {
             return Err(bad("only parameters and inputs can be set".into()));
         }
         let vr = [v.value_reference];

@@ -66,7 +66,7 @@ pub fn resolve(
             let (vi, v) = descriptions[ci]
                 .variable(connector)
                 .ok_or_else(|| bad(format!("{element} has no variable {connector}")))?;
-            if v.causality != want {
+            if v.causality != Some(want) {
                 return Err(bad(format!(
                     "{element}.{connector} is not an {}",
                     if want == Causality::Input {

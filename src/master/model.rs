@@ -30,22 +30,7 @@ impl fmt::Display for VarType {
     }
 }
 
-/// FMI 2.0 causality (the attribute's value, e.g. `output`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Causality {
-    /// `parameter`.
-    Parameter,
-    /// `calculatedParameter`.
-    CalculatedParameter,
-    /// `input`.
-    Input,
-    /// `output`.
-    Output,
-    /// `local` (the default).
-    Local,
-    /// `independent` (time).
-    Independent,
-}
+pub use fmi2_export::{Causality, Variability};
 
 /// One `<ScalarVariable>`.
 #[derive(Debug, Clone, PartialEq)]
@@ -54,10 +39,12 @@ pub struct ScalarVariable {
     pub name: String,
     /// Value reference.
     pub value_reference: u32,
-    /// Causality.
-    pub causality: Causality,
-    /// `variability` attribute as written (`continuous` when absent).
-    pub variability: String,
+    /// Causality (`local` when absent); `None` for `independent`, the
+    /// causality of the time variable, which the export layer's
+    /// [`Causality`] leaves out because a model never declares it.
+    pub causality: Option<Causality>,
+    /// Variability (`continuous` when absent).
+    pub variability: Variability,
     /// Base type.
     pub var_type: VarType,
     /// `unit` of a Real, if declared.
@@ -161,13 +148,21 @@ impl ModelDescription {
                 .and_then(|s| s.trim().parse::<u32>().ok())
                 .ok_or_else(|| err(format!("{name}: missing or bad valueReference")))?;
             let causality = match sv.attribute("causality").unwrap_or("local") {
-                "parameter" => Causality::Parameter,
-                "calculatedParameter" => Causality::CalculatedParameter,
-                "input" => Causality::Input,
-                "output" => Causality::Output,
-                "local" => Causality::Local,
-                "independent" => Causality::Independent,
+                "parameter" => Some(Causality::Parameter),
+                "calculatedParameter" => Some(Causality::CalculatedParameter),
+                "input" => Some(Causality::Input),
+                "output" => Some(Causality::Output),
+                "local" => Some(Causality::Local),
+                "independent" => None,
                 other => return Err(err(format!("{name}: unknown causality \"{other}\""))),
+            };
+            let variability = match sv.attribute("variability").unwrap_or("continuous") {
+                "constant" => Variability::Constant,
+                "fixed" => Variability::Fixed,
+                "tunable" => Variability::Tunable,
+                "discrete" => Variability::Discrete,
+                "continuous" => Variability::Continuous,
+                other => return Err(err(format!("{name}: unknown variability \"{other}\""))),
             };
             let ty = sv
                 .children()
@@ -184,7 +179,7 @@ impl ModelDescription {
                 name: name.to_string(),
                 value_reference: vr,
                 causality,
-                variability: sv.attribute("variability").unwrap_or("continuous").into(),
+                variability,
                 var_type,
                 unit: ty.attribute("unit").map(String::from),
                 start: ty.attribute("start").map(String::from),
@@ -234,7 +229,7 @@ impl ModelDescription {
         self.variables
             .iter()
             .enumerate()
-            .filter(|(_, v)| v.causality == Causality::Output)
+            .filter(|(_, v)| v.causality == Some(Causality::Output))
             .map(|(i, _)| i)
     }
 
@@ -299,7 +294,7 @@ impl ModelDescription {
                 Some(Some(deps)) => deps
                     .iter()
                     .copied()
-                    .filter(|&i| self.variables[i].causality != Causality::Input)
+                    .filter(|&i| self.variables[i].causality != Some(Causality::Input))
                     .collect(),
                 _ => Vec::new(),
             };
@@ -312,7 +307,7 @@ impl ModelDescription {
     /// (direct feedthrough). Undeclared dependencies mean all inputs (FMI
     /// 2.0 section 2.2.8); only inputs are returned.
     pub fn feedthrough_inputs(&self, index: usize) -> Vec<usize> {
-        let is_input = |i: &usize| self.variables[*i].causality == Causality::Input;
+        let is_input = |i: &usize| self.variables[*i].causality == Some(Causality::Input);
         match self.output_dependencies.get(&index) {
             Some(Some(deps)) => deps.iter().copied().filter(is_input).collect(),
             _ => (0..self.variables.len()).filter(is_input).collect(),

@@ -471,7 +471,7 @@ pub fn run(config: &RunConfig) -> Result<RunResult, MasterError> {
             int_buf: Vec::new(),
         };
         for (vi, v) in s.md.variables.iter().enumerate() {
-            if v.causality != Causality::Output {
+            if v.causality != Some(Causality::Output) {
                 continue;
             }
             let (vrs, cols) = match v.var_type {

@@ -25,6 +25,7 @@ use std::fmt::{self, Write as _};
 use std::io::{Cursor, Read, Write as _};
 use std::path::Path;
 
+use fmi2_export::xml::escape;
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipArchive, ZipWriter};
 
@@ -565,7 +566,7 @@ impl SystemStructure {
             let (_, v) = md
                 .variable(var)
                 .ok_or_else(|| structure_err(format!("{component} has no variable {var}")))?;
-            if v.causality != want {
+            if v.causality != Some(want) {
                 return Err(structure_err(format!(
                     "{component}.{var} is not an {}",
                     if want == Causality::Input {
@@ -592,15 +593,15 @@ impl SystemStructure {
                     .variables
                     .iter()
                     .filter(|v| match v.causality {
-                        Causality::Output => true,
-                        Causality::Input => connections
+                        Some(Causality::Output) => true,
+                        Some(Causality::Input) => connections
                             .iter()
                             .any(|c| c.end_element == f.component && c.end_connector == v.name),
                         _ => false,
                     })
                     .map(|v| Connector {
                         name: v.name.clone(),
-                        kind: if v.causality == Causality::Input {
+                        kind: if v.causality == Some(Causality::Input) {
                             ConnectorKind::Input
                         } else {
                             ConnectorKind::Output
@@ -635,21 +636,6 @@ pub fn read_model_description(fmu: &[u8]) -> Result<ModelDescription, String> {
     let mut xml = String::new();
     f.read_to_string(&mut xml).map_err(|e| e.to_string())?;
     ModelDescription::parse(&xml).map_err(|e| e.to_string())
-}
-
-/// Escapes `&`, `<`, `>` and `"` for an XML attribute or text.
-fn escape(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for ch in s.chars() {
-        match ch {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            c => out.push(c),
-        }
-    }
-    out
 }
 
 /// SystemStructure.ssd for `s`: components in a row (ElementGeometry),
