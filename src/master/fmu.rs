@@ -99,7 +99,7 @@ impl Slave {
     /// the `.fmu` in `bytes` as component `name`.
     pub fn load(name: &str, source: &str, bytes: &[u8]) -> Result<Self, MasterError> {
         let setup = |m: String| MasterError::Setup(format!("component {name} ({source}): {m}"));
-        let md = super::ssp::read_model_description(bytes).map_err(setup)?;
+        let md = super::model::read_model_description(bytes).map_err(|e| setup(e.to_string()))?;
         if md.fmi_version != "2.0" {
             return Err(setup(format!("fmiVersion {} is not 2.0", md.fmi_version)));
         }

@@ -2,9 +2,27 @@
 //! identity, the Co-Simulation interface, the default experiment, the
 //! scalar variables and the output dependencies of `<ModelStructure>`
 //! (direct feedthrough).
+//!
+//! This is the master's one reader of modelDescription.xml: `uaav run`
+//! ([`super::fmu`]), the SSP writer ([`super::ssp::write`]) and `uaav swap`
+//! all read an FMU's description through [`read_model_description`] /
+//! [`ModelDescription::parse`]. The `fmi` crate parses the file again when
+//! it instantiates an FMU ([`super::fmu::Slave::load`]); that parse is the
+//! library's own, and no field of it is read here or anywhere in the
+//! master. Ours is the one kept because the importer's schema types
+//! (fmi-schema 0.8) have no `unit`, `min` or `max` on a `<Real>` variable
+//! (`uaav swap` compares units) and hold `start` as a number, where ours
+//! keeps it as written.
+//!
+//! The FMI enums are the export layer's ([`Causality`], [`Variability`] from
+//! `fmi2_export`), so that what an FMU of this project declares and what the
+//! master reads are one type. Nothing here loads a binary or knows SSP.
 
 use std::collections::HashMap;
 use std::fmt;
+use std::io::{Cursor, Read};
+
+use zip::ZipArchive;
 
 /// FMI 2.0 base type of a scalar variable.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -81,20 +99,35 @@ pub struct ModelDescription {
     pub output_dependencies: HashMap<usize, Option<Vec<usize>>>,
 }
 
-/// A modelDescription.xml the master cannot use.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ModelDescriptionError(pub String);
-
-impl fmt::Display for ModelDescriptionError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "modelDescription.xml: {}", self.0)
-    }
+/// A modelDescription.xml the master cannot use, or an FMU without one.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ModelDescriptionError {
+    /// The `.fmu` is not a readable zip archive (the zip error).
+    #[error("{0}")]
+    Archive(String),
+    /// The archive has no `modelDescription.xml`.
+    #[error("no modelDescription.xml in the FMU")]
+    Missing,
+    /// The file is not XML, or not an FMI 2.0 description the master can
+    /// use (what is wrong).
+    #[error("modelDescription.xml: {0}")]
+    Invalid(String),
 }
 
-impl std::error::Error for ModelDescriptionError {}
-
 fn err(msg: impl Into<String>) -> ModelDescriptionError {
-    ModelDescriptionError(msg.into())
+    ModelDescriptionError::Invalid(msg.into())
+}
+
+/// Reads `modelDescription.xml` out of an `.fmu` archive in memory.
+pub fn read_model_description(fmu: &[u8]) -> Result<ModelDescription, ModelDescriptionError> {
+    let archive = |e: &dyn std::fmt::Display| ModelDescriptionError::Archive(e.to_string());
+    let mut zip = ZipArchive::new(Cursor::new(fmu)).map_err(|e| archive(&e))?;
+    let mut f = zip
+        .by_name("modelDescription.xml")
+        .map_err(|_| ModelDescriptionError::Missing)?;
+    let mut xml = String::new();
+    f.read_to_string(&mut xml).map_err(|e| archive(&e))?;
+    ModelDescription::parse(&xml)
 }
 
 fn parse_f64(
