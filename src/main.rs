@@ -232,11 +232,7 @@ fn swap(args: SwapArgs) -> Result<(), Box<dyn std::error::Error>> {
         _ => false,
     };
     if same(&args.base, &args.out) {
-        return Err(format!(
-            "--out {} is the base package: write the new package to another file",
-            args.out.display()
-        )
-        .into());
+        return Err(uaav::swap::SwapError::OutIsBase(args.out).into());
     }
     let swapped = uaav::swap::swap(&config)?;
     uaav::swap::write(&swapped, &args.out)?;

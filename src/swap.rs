@@ -22,7 +22,6 @@
 //! the same names differ.
 
 use std::collections::BTreeMap;
-use std::fmt;
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
@@ -30,7 +29,7 @@ use crate::interface;
 use crate::master::graph;
 use crate::master::model::{Causality, ModelDescription, ScalarVariable};
 use crate::master::ssp::{self, Connection, Ssp, SspFmu, SystemStructure};
-use crate::master::MasterError;
+use crate::master::{FormError, MasterError};
 
 /// `COMPONENT=PATH.fmu`.
 #[derive(Debug, Clone, PartialEq)]
@@ -42,14 +41,13 @@ pub struct Replacement {
 }
 
 impl FromStr for Replacement {
-    type Err = String;
+    type Err = FormError;
 
-    fn from_str(s: &str) -> Result<Self, String> {
-        let (c, f) = s
-            .split_once('=')
-            .ok_or_else(|| format!("\"{s}\" is not COMPONENT=FILE.fmu"))?;
+    fn from_str(s: &str) -> Result<Self, FormError> {
+        let bad = || FormError::new(s, "COMPONENT=FILE.fmu");
+        let (c, f) = s.split_once('=').ok_or_else(bad)?;
         if c.trim().is_empty() || f.trim().is_empty() {
-            return Err(format!("\"{s}\" is not COMPONENT=FILE.fmu"));
+            return Err(bad());
         }
         Ok(Self {
             component: c.trim().to_string(),
@@ -71,36 +69,27 @@ pub struct SwapConfig {
 }
 
 /// Why a swap was refused.
-#[derive(Debug)]
+#[derive(Debug, thiserror::Error)]
 pub enum SwapError {
     /// The base package or an FMU cannot be read, or the request is
-    /// inconsistent.
+    /// inconsistent: the message names what.
+    #[error("{0}")]
     Setup(String),
     /// The new FMUs do not fit the connections: one message per problem.
+    #[error(
+        "the new FMU does not fit the package's connections ({} problem{}):{}",
+        .0.len(),
+        if .0.len() == 1 { "" } else { "s" },
+        .0.iter().map(|p| format!("\n  - {p}")).collect::<String>()
+    )]
     Interface(Vec<String>),
+    /// `--out` names the base package itself.
+    #[error(
+        "--out {} is the base package: write the new package to another file",
+        .0.display()
+    )]
+    OutIsBase(PathBuf),
 }
-
-impl fmt::Display for SwapError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            SwapError::Setup(m) => f.write_str(m),
-            SwapError::Interface(problems) => {
-                write!(
-                    f,
-                    "the new FMU does not fit the package's connections ({} problem{}):",
-                    problems.len(),
-                    if problems.len() == 1 { "" } else { "s" }
-                )?;
-                for p in problems {
-                    write!(f, "\n  - {p}")?;
-                }
-                Ok(())
-            }
-        }
-    }
-}
-
-impl std::error::Error for SwapError {}
 
 impl From<ssp::SspError> for SwapError {
     fn from(e: ssp::SspError) -> Self {

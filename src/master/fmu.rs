@@ -6,6 +6,11 @@
 //! The FMU's logger callback (fmi-sys forwards it to the `log` crate) is
 //! captured per thread ([`install_log_capture`]): the messages logged
 //! during the failing call are attached to the error.
+//!
+//! The only module that calls the `fmi` crate's instance API. Not here: the
+//! description of the FMU (read once by [`super::model`], never from the
+//! importer's schema), making its binary loadable ([`super::runtime`]) and
+//! the order of the calls ([`super::run`](mod@super::run)).
 
 use std::cell::RefCell;
 use std::ffi::CString;
@@ -116,7 +121,7 @@ impl Slave {
             &import.archive_path().join(&binary),
             &binary.display().to_string(),
         )
-        .map_err(setup)?;
+        .map_err(|e| setup(e.to_string()))?;
         take_messages();
         let instance = import
             .instantiate_cs(name, false, false)

@@ -9,6 +9,10 @@
 //! over the connections is the feedthrough graph; a topological order of it
 //! is the Gauss–Seidel order, and a cycle in it is an algebraic loop, which
 //! a non-iterative master cannot solve.
+//!
+//! Pure: it works on the components' [`ModelDescription`]s and the
+//! connections, and calls no FMU, reads no file and writes no output (the
+//! loop that executes the order is [`super::run`](mod@super::run)).
 
 use std::collections::HashMap;
 

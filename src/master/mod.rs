@@ -15,8 +15,12 @@
 //!
 //! Nothing here knows the UAAV FMUs: the master runs whatever FMUs the
 //! SSP names, wired by its connections.
-
-use std::fmt;
+//!
+//! This file holds only the module list and the errors shared across the
+//! modules ([`MasterError`], [`FormError`]); each module's errors are typed
+//! (`thiserror`), with the messages the command line prints. FMI enums and
+//! XML escaping come from the export layer (`fmi2_export`) rather than
+//! being declared again here.
 
 pub mod fmu;
 pub mod graph;
@@ -29,16 +33,53 @@ pub mod ssp;
 
 pub use run::{run, RunConfig, RunResult, Scheme, StartValue};
 
+/// A command-line value not of the form it must have, e.g. a `--set`
+/// that is not `COMPONENT.VARIABLE=VALUE`.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("\"{text}\" is not {form}")]
+pub struct FormError {
+    /// The value given (or the part of it that is wrong).
+    pub text: String,
+    /// The form it must have, e.g. `COMPONENT.VARIABLE=VALUE`.
+    pub form: &'static str,
+}
+
+impl FormError {
+    /// `text` is not `form`.
+    pub fn new(text: &str, form: &'static str) -> Self {
+        Self {
+            text: text.into(),
+            form,
+        }
+    }
+}
+
 /// Why a run failed.
-#[derive(Debug)]
+#[derive(Debug, thiserror::Error)]
 pub enum MasterError {
     /// The SSP package cannot be read or is not supported.
-    Ssp(ssp::SspError),
+    #[error(transparent)]
+    Ssp(#[from] ssp::SspError),
     /// The system or the run configuration is inconsistent (unknown
-    /// component or variable, bad connection, bad time grid, ...).
+    /// component or variable, bad connection, bad time grid, ...): the
+    /// message names what.
+    #[error("{0}")]
     Setup(String),
     /// The connections form a feedthrough cycle, which a Gauss–Seidel
     /// master without iteration cannot solve.
+    #[error(
+        "algebraic loop: each of these connections needs the one before it at the same \
+         communication point (direct feedthrough): {} -> (back to the first). It comes \
+         from the direct feedthrough that {} declare{} in ModelStructure/Outputs. If a \
+         component's outputs do not really depend on its inputs at a communication point \
+         (an exporter that cannot declare dependencies=\"\", e.g. pythonfmu), give \
+         --assume-no-feedthrough COMPONENT (or record it in the package with `uaav swap \
+         --assume-no-feedthrough`); else use --scheme jacobi, which breaks the loop with a \
+         one-step delay",
+        .links.join(", "),
+        .components.join(" and "),
+        if .components.len() == 1 { "s" } else { "" }
+    )]
     AlgebraicLoop {
         /// The cycle's connections, each needing the one before it.
         links: Vec<String>,
@@ -48,6 +89,11 @@ pub enum MasterError {
     },
     /// An FMI call of a component returned fmi2Discard, fmi2Error or
     /// fmi2Fatal (or the FMU could not be instantiated).
+    #[error(
+        "component {component}: {function}{} returned {status}{}",
+        at_time(*.time),
+        fmu_log(.messages)
+    )]
     Fmi {
         /// Component (instance) name.
         component: String,
@@ -60,55 +106,20 @@ pub enum MasterError {
         /// What the FMU logged during the call.
         messages: Vec<String>,
     },
-    /// Writing the results failed.
+    /// Writing the results failed (the file and the I/O error).
+    #[error("output: {0}")]
     Io(String),
 }
 
-impl fmt::Display for MasterError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            MasterError::Ssp(e) => write!(f, "{e}"),
-            MasterError::Setup(m) => f.write_str(m),
-            MasterError::AlgebraicLoop { links, components } => write!(
-                f,
-                "algebraic loop: each of these connections needs the one before it at the same \
-                 communication point (direct feedthrough): {} -> (back to the first). It comes \
-                 from the direct feedthrough that {} declare{} in ModelStructure/Outputs. If a \
-                 component's outputs do not really depend on its inputs at a communication point \
-                 (an exporter that cannot declare dependencies=\"\", e.g. pythonfmu), give \
-                 --assume-no-feedthrough COMPONENT (or record it in the package with `uaav swap \
-                 --assume-no-feedthrough`); else use --scheme jacobi, which breaks the loop with a \
-                 one-step delay",
-                links.join(", "),
-                components.join(" and "),
-                if components.len() == 1 { "s" } else { "" }
-            ),
-            MasterError::Fmi {
-                component,
-                function,
-                time,
-                status,
-                messages,
-            } => {
-                write!(f, "component {component}: {function}")?;
-                if let Some(t) = time {
-                    write!(f, " at t = {t} s")?;
-                }
-                write!(f, " returned {status}")?;
-                for m in messages {
-                    write!(f, "\n  FMU log: {m}")?;
-                }
-                Ok(())
-            }
-            MasterError::Io(m) => write!(f, "output: {m}"),
-        }
-    }
+/// ` at t = 1.5 s` for a call at a simulation time, else nothing.
+fn at_time(time: Option<f64>) -> String {
+    time.map(|t| format!(" at t = {t} s")).unwrap_or_default()
 }
 
-impl std::error::Error for MasterError {}
-
-impl From<ssp::SspError> for MasterError {
-    fn from(e: ssp::SspError) -> Self {
-        MasterError::Ssp(e)
-    }
+/// One `\n  FMU log: …` line per message.
+fn fmu_log(messages: &[String]) -> String {
+    messages
+        .iter()
+        .map(|m| format!("\n  FMU log: {m}"))
+        .collect()
 }

@@ -4,7 +4,7 @@
 //! (direct feedthrough).
 //!
 //! This is the master's one reader of modelDescription.xml: `uaav run`
-//! ([`super::fmu`]), the SSP writer ([`super::ssp::write`]) and `uaav swap`
+//! ([`super::fmu`]), the SSP writer ([`super::ssp::write`](mod@super::ssp::write)) and `uaav swap`
 //! all read an FMU's description through [`read_model_description`] /
 //! [`ModelDescription::parse`]. The `fmi` crate parses the file again when
 //! it instantiates an FMU ([`super::fmu::Slave::load`]); that parse is the

@@ -2,6 +2,9 @@
 //! output `component.variable`, one row per communication point) and
 //! `summary.json` (what ran, the grid, the components, the connection
 //! order, wall time and the final value of every column).
+//!
+//! Only the formatting and writing of a finished [`RunResult`]: nothing
+//! here runs an FMU or reads the package.
 
 use std::fmt::Write as _;
 use std::path::Path;

@@ -23,6 +23,11 @@
 //! that initial outputs computed from the start values reach the inputs
 //! they drive; then fmi2ExitInitializationMode for each. The exchange at
 //! t_0 of the loop below follows, before the first fmi2DoStep.
+//!
+//! Here: the run configuration, the time grid and the loop. Not here: the
+//! FMI calls themselves ([`super::fmu`]), the wiring and its order
+//! ([`super::graph`]), reading the package ([`super::ssp`]) and writing
+//! the files ([`super::output`]).
 
 use std::collections::HashMap;
 use std::io::IsTerminal;
@@ -33,7 +38,7 @@ use super::fmu::{install_log_capture, Slave};
 use super::graph::{self, Link, Port};
 use super::model::{Causality, VarType};
 use super::ssp::Ssp;
-use super::MasterError;
+use super::{FormError, MasterError};
 
 /// Coupling scheme.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -67,20 +72,18 @@ pub struct StartValue {
 }
 
 impl std::str::FromStr for StartValue {
-    type Err = String;
+    type Err = FormError;
 
     /// Parses `COMPONENT.VARIABLE=VALUE`: the component is the part before
     /// the first dot.
-    fn from_str(s: &str) -> Result<Self, String> {
+    fn from_str(s: &str) -> Result<Self, FormError> {
         let (lhs, value) = s
             .split_once('=')
-            .ok_or_else(|| format!("\"{s}\" is not COMPONENT.VARIABLE=VALUE"))?;
-        let (component, variable) = lhs
-            .trim()
-            .split_once('.')
-            .ok_or_else(|| format!("\"{lhs}\" is not COMPONENT.VARIABLE"))?;
+            .ok_or_else(|| FormError::new(s, "COMPONENT.VARIABLE=VALUE"))?;
+        let bad_lhs = || FormError::new(lhs, "COMPONENT.VARIABLE");
+        let (component, variable) = lhs.trim().split_once('.').ok_or_else(bad_lhs)?;
         if component.is_empty() || variable.is_empty() {
-            return Err(format!("\"{lhs}\" is not COMPONENT.VARIABLE"));
+            return Err(bad_lhs());
         }
         Ok(Self {
             component: component.into(),

@@ -35,17 +35,127 @@
 //! model's native libraries at exit, which is skipped
 //! (tests/fmpy/test_thirdparty_models.py runs such an FMU ten times, with
 //! and without libpython preloaded).
+//!
+//! Only the process side of loading: nothing here calls an fmi2 function or
+//! reads the FMU's description. Failures are [`RuntimeError`]s, whose texts
+//! the command line prints as they are.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::{Mutex, OnceLock};
 
+/// Why an FMU's binary cannot be loaded, or no Python runtime can be.
+#[derive(Debug, Clone, thiserror::Error)]
+pub enum RuntimeError {
+    /// The binary is not an ELF shared library `object` can read.
+    #[error("not a readable ELF library: {0}")]
+    NotElf(String),
+    /// The interpreter could not be started.
+    #[error("cannot run {command}: {reason}")]
+    CannotRun {
+        /// The interpreter command.
+        command: String,
+        /// The I/O error.
+        reason: String,
+    },
+    /// The interpreter ran and failed.
+    #[error("{command} failed: {stderr}")]
+    InterpreterFailed {
+        /// The interpreter command.
+        command: String,
+        /// What it wrote to stderr.
+        stderr: String,
+    },
+    /// The interpreter's answer is not the JSON asked for.
+    #[error("{command}: unexpected answer ({reason})")]
+    UnexpectedAnswer {
+        /// The interpreter command.
+        command: String,
+        /// The JSON error.
+        reason: String,
+    },
+    /// No interpreter to ask for its shared library, and no
+    /// `UAAV_LIBPYTHON`.
+    #[error("no Python interpreter to ask for its library ({0})")]
+    NoInterpreter(Box<RuntimeError>),
+    /// The interpreter has no shared libpython.
+    #[error(
+        "{command} has no shared libpython (a statically linked interpreter, or the \
+         library package is not installed)"
+    )]
+    NoSharedLibrary {
+        /// The interpreter command.
+        command: String,
+    },
+    /// Every candidate libpython failed to load.
+    #[error("cannot load libpython: {}", .failures.join("; "))]
+    LoadLibpython {
+        /// `path: loader message` of each candidate.
+        failures: Vec<String>,
+    },
+    /// The loaded libpython could not be initialized.
+    #[error("{}: {source}", .library.display())]
+    Initialize {
+        /// The library.
+        library: PathBuf,
+        /// Why.
+        source: Box<RuntimeError>,
+    },
+    /// libpython lacks a symbol of the C API.
+    #[error("no {symbol} in libpython: {reason}")]
+    MissingSymbol {
+        /// The symbol, e.g. `Py_InitializeEx`.
+        symbol: String,
+        /// The loader's message.
+        reason: String,
+    },
+    /// `Py_InitializeEx` returned with the interpreter still not running.
+    #[error("Py_InitializeEx did not initialize the interpreter")]
+    NotInitialized,
+    /// The FMU has no binary for this platform.
+    #[error(
+        "cannot load {shown}: the FMU has no binary for this platform (binaries/ holds: {})",
+        if .platforms.is_empty() { "nothing" } else { .platforms.as_str() }
+    )]
+    NoBinary {
+        /// The binary's path as shown, e.g. `binaries/linux64/X.so`.
+        shown: String,
+        /// The platform folders the FMU has, comma-separated.
+        platforms: String,
+    },
+    /// The binary cannot be read or loaded.
+    #[error("cannot load {shown}: {reason}")]
+    CannotLoad {
+        /// The binary's path as shown.
+        shown: String,
+        /// The I/O, ELF or loader message.
+        reason: String,
+    },
+    /// The binary needs a Python runtime and none could be loaded.
+    #[error(
+        "cannot load {shown}: it needs a Python runtime in the host (it leaves {undefined} \
+         Python C-API symbols undefined, e.g. {example}), and none could be loaded: {source}. \
+         Install the shared libpython of the Python that has the FMU's packages (Debian: \
+         apt-get install libpython3.11), or set UAAV_LIBPYTHON=/path/to/libpython3.X.so.1.0 \
+         (and UAAV_PYTHON=/path/to/python for its packages)"
+    )]
+    NoPython {
+        /// The binary's path as shown.
+        shown: String,
+        /// How many Python symbols it leaves undefined.
+        undefined: usize,
+        /// The first of them.
+        example: String,
+        /// Why no runtime could be loaded.
+        source: Box<RuntimeError>,
+    },
+}
+
 /// The Python C-API symbols that `binary` (a shared library) leaves
 /// undefined, i.e. expects from the host process.
-pub fn python_symbols(binary: &[u8]) -> Result<Vec<String>, String> {
+pub fn python_symbols(binary: &[u8]) -> Result<Vec<String>, RuntimeError> {
     use object::{Object, ObjectSymbol};
-    let file =
-        object::File::parse(binary).map_err(|e| format!("not a readable ELF library: {e}"))?;
+    let file = object::File::parse(binary).map_err(|e| RuntimeError::NotElf(e.to_string()))?;
     Ok(file
         .dynamic_symbols()
         .filter(|s| s.is_undefined())
@@ -64,7 +174,7 @@ pub struct PythonRuntime {
     pub interpreter: Option<String>,
 }
 
-static RUNTIME: OnceLock<Result<PythonRuntime, String>> = OnceLock::new();
+static RUNTIME: OnceLock<Result<PythonRuntime, RuntimeError>> = OnceLock::new();
 /// Libraries kept loaded for the life of the process (libpython and the
 /// FMU binaries that use it).
 static KEPT: Mutex<Vec<libloading::Library>> = Mutex::new(Vec::new());
@@ -74,7 +184,7 @@ fn keep(lib: libloading::Library) {
 }
 
 /// The process's Python runtime: loads it on first use (module doc).
-pub fn python() -> Result<&'static PythonRuntime, String> {
+pub fn python() -> Result<&'static PythonRuntime, RuntimeError> {
     RUNTIME
         .get_or_init(load_python)
         .as_ref()
@@ -126,19 +236,25 @@ v = sysconfig.get_config_var\n\
 print(json.dumps({'libdir': v('LIBDIR'), 'instsoname': v('INSTSONAME'), 'ldlibrary': v('LDLIBRARY'),\n\
   'multiarch': v('MULTIARCH'), 'version': v('VERSION'), 'path': [p for p in sys.path if p]}))";
 
-fn ask(command: &str) -> Result<Interpreter, String> {
+fn ask(command: &str) -> Result<Interpreter, RuntimeError> {
     let out = Command::new(command)
         .args(["-c", QUERY])
         .output()
-        .map_err(|e| format!("cannot run {command}: {e}"))?;
+        .map_err(|e| RuntimeError::CannotRun {
+            command: command.into(),
+            reason: e.to_string(),
+        })?;
     if !out.status.success() {
-        return Err(format!(
-            "{command} failed: {}",
-            String::from_utf8_lossy(&out.stderr).trim()
-        ));
+        return Err(RuntimeError::InterpreterFailed {
+            command: command.into(),
+            stderr: String::from_utf8_lossy(&out.stderr).trim().into(),
+        });
     }
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout)
-        .map_err(|e| format!("{command}: unexpected answer ({e})"))?;
+    let v: serde_json::Value =
+        serde_json::from_slice(&out.stdout).map_err(|e| RuntimeError::UnexpectedAnswer {
+            command: command.into(),
+            reason: e.to_string(),
+        })?;
     let s = |k: &str| v[k].as_str().map(str::to_string);
     let mut names = Vec::new();
     if let Some(n) = s("instsoname") {
@@ -202,7 +318,7 @@ fn extend_pythonpath(entries: &[String]) {
     }
 }
 
-fn load_python() -> Result<PythonRuntime, String> {
+fn load_python() -> Result<PythonRuntime, RuntimeError> {
     let command = std::env::var("UAAV_PYTHON").unwrap_or_else(|_| "python3".into());
     let interpreter = ask(&command);
     if let Ok(i) = &interpreter {
@@ -218,17 +334,10 @@ fn load_python() -> Result<PythonRuntime, String> {
     let candidates: Vec<PathBuf> = match (std::env::var_os("UAAV_LIBPYTHON"), &interpreter) {
         (Some(p), _) => vec![PathBuf::from(p)],
         (None, Ok(i)) => i.libraries.clone(),
-        (None, Err(e)) => {
-            return Err(format!(
-                "no Python interpreter to ask for its library ({e})"
-            ))
-        }
+        (None, Err(e)) => return Err(RuntimeError::NoInterpreter(Box::new(e.clone()))),
     };
     if candidates.is_empty() {
-        return Err(format!(
-            "{command} has no shared libpython (a statically linked interpreter, or the \
-             library package is not installed)"
-        ));
+        return Err(RuntimeError::NoSharedLibrary { command });
     }
     let mut failures = Vec::new();
     for path in &candidates {
@@ -242,7 +351,10 @@ fn load_python() -> Result<PythonRuntime, String> {
         };
         match opened {
             Ok(lib) => {
-                initialize(&lib).map_err(|e| format!("{}: {e}", path.display()))?;
+                initialize(&lib).map_err(|e| RuntimeError::Initialize {
+                    library: path.clone(),
+                    source: Box::new(e),
+                })?;
                 keep(lib.into());
                 return Ok(PythonRuntime {
                     library: Some(path.clone()),
@@ -252,7 +364,7 @@ fn load_python() -> Result<PythonRuntime, String> {
             Err(e) => failures.push(format!("{}: {e}", path.display())),
         }
     }
-    Err(format!("cannot load libpython: {}", failures.join("; ")))
+    Err(RuntimeError::LoadLibpython { failures })
 }
 
 /// Initializes the interpreter of `lib` unless it runs already, the way a
@@ -262,7 +374,7 @@ fn load_python() -> Result<PythonRuntime, String> {
 /// interpreter is never finalized: an FMU that finds it running (pythonfmu
 /// checks `Py_IsInitialized`) leaves it alone at unload and at exit, as it
 /// does inside fmpy (module doc).
-fn initialize(lib: &libloading::os::unix::Library) -> Result<(), String> {
+fn initialize(lib: &libloading::os::unix::Library) -> Result<(), RuntimeError> {
     type IsInitialized = unsafe extern "C" fn() -> std::ffi::c_int;
     type InitializeEx = unsafe extern "C" fn(std::ffi::c_int);
     type SaveThread = unsafe extern "C" fn() -> *mut std::ffi::c_void;
@@ -272,7 +384,10 @@ fn initialize(lib: &libloading::os::unix::Library) -> Result<(), String> {
     unsafe {
         let symbol = |name: &[u8]| {
             let shown = String::from_utf8_lossy(&name[..name.len() - 1]).into_owned();
-            move |e: libloading::Error| format!("no {shown} in libpython: {e}")
+            move |e: libloading::Error| RuntimeError::MissingSymbol {
+                symbol: shown,
+                reason: e.to_string(),
+            }
         };
         let is_initialized = lib
             .get::<IsInitialized>(b"Py_IsInitialized\0")
@@ -288,7 +403,7 @@ fn initialize(lib: &libloading::os::unix::Library) -> Result<(), String> {
             .map_err(symbol(b"PyEval_SaveThread\0"))?;
         initialize_ex(0);
         if is_initialized() == 0 {
-            return Err("Py_InitializeEx did not initialize the interpreter".into());
+            return Err(RuntimeError::NotInitialized);
         }
         // The main thread's state is kept for the life of the process.
         save_thread();
@@ -304,7 +419,11 @@ fn initialize(lib: &libloading::os::unix::Library) -> Result<(), String> {
 /// A binary that uses Python stays loaded for the life of the process
 /// (unloading it would run its Python teardown while the runtime and other
 /// instances may still use it).
-pub fn prepare(path: &Path, shown: &str) -> Result<Option<&'static PythonRuntime>, String> {
+pub fn prepare(path: &Path, shown: &str) -> Result<Option<&'static PythonRuntime>, RuntimeError> {
+    let cannot_load = |e: &dyn std::fmt::Display| RuntimeError::CannotLoad {
+        shown: shown.into(),
+        reason: e.to_string(),
+    };
     let bytes = std::fs::read(path).map_err(|e| {
         if e.kind() == std::io::ErrorKind::NotFound {
             let platforms = path
@@ -313,38 +432,34 @@ pub fn prepare(path: &Path, shown: &str) -> Result<Option<&'static PythonRuntime
                 .and_then(|b| std::fs::read_dir(b).ok())
                 .map(|d| {
                     let mut v: Vec<String> = d
-                        .filter_map(|e| e.ok().map(|e| e.file_name().to_string_lossy().into_owned()))
+                        .filter_map(|e| {
+                            e.ok().map(|e| e.file_name().to_string_lossy().into_owned())
+                        })
                         .collect();
                     v.sort();
                     v.join(", ")
                 })
                 .unwrap_or_default();
-            format!(
-                "cannot load {shown}: the FMU has no binary for this platform (binaries/ holds: {})",
-                if platforms.is_empty() { "nothing" } else { &platforms }
-            )
+            RuntimeError::NoBinary {
+                shown: shown.into(),
+                platforms,
+            }
         } else {
-            format!("cannot load {shown}: {e}")
+            cannot_load(&e)
         }
     })?;
-    let needs = python_symbols(&bytes).map_err(|e| format!("cannot load {shown}: {e}"))?;
+    let needs = python_symbols(&bytes).map_err(|e| cannot_load(&e))?;
     if !needs.is_empty() {
-        python().map_err(|e| {
-            format!(
-                "cannot load {shown}: it needs a Python runtime in the host (it leaves {} Python \
-                 C-API symbols undefined, e.g. {}), and none could be loaded: {e}. Install the \
-                 shared libpython of the Python that has the FMU's packages (Debian: \
-                 apt-get install libpython3.11), or set UAAV_LIBPYTHON=/path/to/libpython3.X.so.1.0 \
-                 (and UAAV_PYTHON=/path/to/python for its packages)",
-                needs.len(),
-                needs[0]
-            )
+        python().map_err(|e| RuntimeError::NoPython {
+            shown: shown.into(),
+            undefined: needs.len(),
+            example: needs[0].clone(),
+            source: Box::new(e),
         })?;
     }
     // SAFETY: the FMU's library is loaded as the `fmi` crate will load it;
     // its initializers are the FMU's own.
-    let lib = unsafe { libloading::Library::new(path) }
-        .map_err(|e| format!("cannot load {shown}: {e}"))?;
+    let lib = unsafe { libloading::Library::new(path) }.map_err(|e| cannot_load(&e))?;
     if needs.is_empty() {
         return Ok(None);
     }
@@ -362,6 +477,7 @@ mod tests {
         assert_eq!(python_symbols(&exe).unwrap(), Vec::<String>::new());
         assert!(python_symbols(b"not an ELF file")
             .unwrap_err()
+            .to_string()
             .starts_with("not a readable ELF library"));
     }
 
@@ -370,7 +486,9 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("uaav-runtime-{}", std::process::id()));
         std::fs::create_dir_all(dir.join("binaries/win64")).unwrap();
         std::fs::create_dir_all(dir.join("binaries/darwin64")).unwrap();
-        let e = prepare(&dir.join("binaries/linux64/X.so"), "binaries/linux64/X.so").unwrap_err();
+        let e = prepare(&dir.join("binaries/linux64/X.so"), "binaries/linux64/X.so")
+            .unwrap_err()
+            .to_string();
         std::fs::remove_dir_all(&dir).unwrap();
         assert_eq!(
             e,

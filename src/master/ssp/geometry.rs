@@ -4,7 +4,7 @@
 //! box enclosing them all. SSP 1.0 requires no geometry, but tools that draw
 //! the system (and fmpy's schema check) expect it on every element.
 //!
-//! Numbers only: the XML is written by [`super::write`], which alone uses
+//! Numbers only: the XML is written by [`super::write`](mod@super::write), which alone uses
 //! this module.
 
 use super::{Connector, ConnectorKind};

@@ -230,24 +230,16 @@ pub struct SspFmu<'a> {
 }
 
 /// An SSP package that cannot be read or written.
-#[derive(Debug)]
+#[derive(Debug, thiserror::Error)]
 pub enum SspError {
-    /// The archive itself (zip, I/O).
+    /// The archive itself (zip, I/O): what went wrong.
+    #[error("SSP archive: {0}")]
     Archive(String),
-    /// SystemStructure.ssd is malformed or uses what the master does not support.
+    /// SystemStructure.ssd is malformed or uses what the master does not
+    /// support: what and where.
+    #[error("{SSD_FILE}: {0}")]
     Structure(String),
 }
-
-impl fmt::Display for SspError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            SspError::Archive(m) => write!(f, "SSP archive: {m}"),
-            SspError::Structure(m) => write!(f, "{SSD_FILE}: {m}"),
-        }
-    }
-}
-
-impl std::error::Error for SspError {}
 
 pub(super) fn structure_err(msg: impl Into<String>) -> SspError {
     SspError::Structure(msg.into())

@@ -2,7 +2,7 @@
 //! [`Ssp::from_bytes`]) and its `SystemStructure.ssd` ([`parse_ssd`]), with
 //! the `.ssv` parameter files it names. What is not supported is refused
 //! here (module doc of [`super`]); nothing here writes a package or checks
-//! the FMUs' variables (that is [`super::write`] and
+//! the FMUs' variables (that is [`super::write`](mod@super::write) and
 //! [`crate::master::graph`]).
 
 use std::collections::BTreeMap;
