@@ -68,19 +68,9 @@ pub fn resolve(
                 .get(element)
                 .ok_or_else(|| bad(format!("no component {element}")))?;
             let (vi, v) = descriptions[ci]
-                .variable(connector)
-                .ok_or_else(|| bad(format!("{element} has no variable {connector}")))?;
-            if v.causality != Some(want) {
-                return Err(bad(format!(
-                    "{element}.{connector} is not an {}",
-                    if want == Causality::Input {
-                        "input"
-                    } else {
-                        "output"
-                    }
-                )));
-            }
-            Ok((
+                .port(element, connector, want)
+                .map_err(|e| bad(e.to_string()))?;
+            Ok::<_, MasterError>((
                 Port {
                     component: ci,
                     variable: vi,

@@ -130,17 +130,65 @@ pub fn read_model_description(fmu: &[u8]) -> Result<ModelDescription, ModelDescr
     ModelDescription::parse(&xml)
 }
 
+/// An attribute that should be an `xs:double` and is not.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{attr}=\"{value}\" is not a number")]
+pub struct NotANumber {
+    /// The attribute's name.
+    pub attr: String,
+    /// Its value as written.
+    pub value: String,
+}
+
+/// The number in attribute `attr` of `node`, if there is one (also used by
+/// the SSD reader).
+pub(crate) fn attr_f64(
+    node: roxmltree::Node<'_, '_>,
+    attr: &str,
+) -> Result<Option<f64>, NotANumber> {
+    node.attribute(attr)
+        .map(|s| {
+            s.trim().parse::<f64>().map_err(|_| NotANumber {
+                attr: attr.into(),
+                value: s.into(),
+            })
+        })
+        .transpose()
+}
+
 fn parse_f64(
     node: roxmltree::Node<'_, '_>,
     attr: &str,
 ) -> Result<Option<f64>, ModelDescriptionError> {
-    node.attribute(attr)
-        .map(|s| {
-            s.trim()
-                .parse::<f64>()
-                .map_err(|_| err(format!("{attr}=\"{s}\" is not a number")))
-        })
-        .transpose()
+    attr_f64(node, attr).map_err(|e| err(e.to_string()))
+}
+
+/// A connection end that a component's description does not have as the
+/// connection needs it.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum PortError {
+    /// No variable of that name.
+    #[error("{component} has no variable {variable}")]
+    NoVariable {
+        /// The component.
+        component: String,
+        /// The connector's name.
+        variable: String,
+    },
+    /// The variable is there with another causality.
+    #[error(
+        "{component}.{variable} is not an {}",
+        if *.want == Causality::Input { "input" } else { "output" }
+    )]
+    Causality {
+        /// The component.
+        component: String,
+        /// The connector's name.
+        variable: String,
+        /// What the connection needs there: an output at its start, an
+        /// input at its end.
+        want: Causality,
+    },
 }
 
 impl ModelDescription {
@@ -255,6 +303,28 @@ impl ModelDescription {
             .iter()
             .enumerate()
             .find(|(_, v)| v.name == name)
+    }
+
+    /// Variable `name` with causality `want`, with its index: an end of a
+    /// connection of component `component` (named in the error).
+    pub fn port(
+        &self,
+        component: &str,
+        name: &str,
+        want: Causality,
+    ) -> Result<(usize, &ScalarVariable), PortError> {
+        let (i, v) = self.variable(name).ok_or_else(|| PortError::NoVariable {
+            component: component.into(),
+            variable: name.into(),
+        })?;
+        if v.causality != Some(want) {
+            return Err(PortError::Causality {
+                component: component.into(),
+                variable: name.into(),
+                want,
+            });
+        }
+        Ok((i, v))
     }
 
     /// Indices of the outputs, in document order.

@@ -81,13 +81,7 @@ fn child<'a, 'i>(
 }
 
 fn attr_f64(node: roxmltree::Node<'_, '_>, name: &str) -> Result<Option<f64>, SspError> {
-    node.attribute(name)
-        .map(|s| {
-            s.trim()
-                .parse::<f64>()
-                .map_err(|_| structure_err(format!("{name}=\"{s}\" is not a number")))
-        })
-        .transpose()
+    crate::master::model::attr_f64(node, name).map_err(|e| structure_err(e.to_string()))
 }
 
 fn type_of(node: roxmltree::Node<'_, '_>) -> Option<VarType> {

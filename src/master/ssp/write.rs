@@ -46,18 +46,8 @@ impl SystemStructure {
                 .get(component)
                 .ok_or_else(|| structure_err(format!("no component {component}")))?;
             let (_, v) = md
-                .variable(var)
-                .ok_or_else(|| structure_err(format!("{component} has no variable {var}")))?;
-            if v.causality != Some(want) {
-                return Err(structure_err(format!(
-                    "{component}.{var} is not an {}",
-                    if want == Causality::Input {
-                        "input"
-                    } else {
-                        "output"
-                    }
-                )));
-            }
+                .port(component, var, want)
+                .map_err(|e| structure_err(e.to_string()))?;
             Ok(v.var_type)
         };
         for c in connections {
@@ -191,14 +181,7 @@ pub fn ssd_xml(s: &SystemStructure) -> String {
             let _ = writeln!(w, "        </ssd:ParameterBindings>");
         }
         if c.assume_no_feedthrough {
-            let _ = writeln!(w, "        <ssd:Annotations>");
-            let _ = writeln!(w, "          <ssc:Annotation type=\"{MASTER_ANNOTATION}\">");
-            let _ = writeln!(
-                w,
-                "            <master:AssumeNoFeedthrough xmlns:master=\"{NS_MASTER}\"/>"
-            );
-            let _ = writeln!(w, "          </ssc:Annotation>");
-            let _ = writeln!(w, "        </ssd:Annotations>");
+            master_annotation(w, "        ", "AssumeNoFeedthrough", "");
         }
         let _ = writeln!(w, "      </ssd:Component>");
     }
@@ -237,14 +220,7 @@ pub fn ssd_xml(s: &SystemStructure) -> String {
         }
         if let Some(h) = e.step_size {
             let _ = writeln!(w, ">");
-            let _ = writeln!(w, "    <ssd:Annotations>");
-            let _ = writeln!(w, "      <ssc:Annotation type=\"{MASTER_ANNOTATION}\">");
-            let _ = writeln!(
-                w,
-                "        <master:FixedStepMaster xmlns:master=\"{NS_MASTER}\" stepSize=\"{h}\"/>"
-            );
-            let _ = writeln!(w, "      </ssc:Annotation>");
-            let _ = writeln!(w, "    </ssd:Annotations>");
+            master_annotation(w, "    ", "FixedStepMaster", &format!(" stepSize=\"{h}\""));
             let _ = writeln!(w, "  </ssd:DefaultExperiment>");
         } else {
             let _ = writeln!(w, "/>");
@@ -252,6 +228,20 @@ pub fn ssd_xml(s: &SystemStructure) -> String {
     }
     let _ = writeln!(w, "</ssd:SystemStructureDescription>");
     x
+}
+
+/// `<ssd:Annotations>` at `indent` holding this master's annotation with
+/// the one element `<master:NAME ATTRIBUTES/>` (`attributes` starts with a
+/// space when not empty).
+fn master_annotation(w: &mut String, indent: &str, name: &str, attributes: &str) {
+    let _ = writeln!(w, "{indent}<ssd:Annotations>");
+    let _ = writeln!(w, "{indent}  <ssc:Annotation type=\"{MASTER_ANNOTATION}\">");
+    let _ = writeln!(
+        w,
+        "{indent}    <master:{name} xmlns:master=\"{NS_MASTER}\"{attributes}/>"
+    );
+    let _ = writeln!(w, "{indent}  </ssc:Annotation>");
+    let _ = writeln!(w, "{indent}</ssd:Annotations>");
 }
 
 /// Writes an SSP 1.0 package: `SystemStructure.ssd` (from [`ssd_xml`]),
