@@ -6,6 +6,11 @@
 //! The FMU's logger callback (fmi-sys forwards it to the `log` crate) is
 //! captured per thread ([`install_log_capture`]): the messages logged
 //! during the failing call are attached to the error.
+//!
+//! The only module that calls the `fmi` crate's instance API. Not here: the
+//! description of the FMU (read once by [`super::model`], never from the
+//! importer's schema), making its binary loadable ([`super::runtime`]) and
+//! the order of the calls ([`super::run`](mod@super::run)).
 
 use std::cell::RefCell;
 use std::ffi::CString;
@@ -99,7 +104,7 @@ impl Slave {
     /// the `.fmu` in `bytes` as component `name`.
     pub fn load(name: &str, source: &str, bytes: &[u8]) -> Result<Self, MasterError> {
         let setup = |m: String| MasterError::Setup(format!("component {name} ({source}): {m}"));
-        let md = super::ssp::read_model_description(bytes).map_err(setup)?;
+        let md = super::model::read_model_description(bytes).map_err(|e| setup(e.to_string()))?;
         if md.fmi_version != "2.0" {
             return Err(setup(format!("fmiVersion {} is not 2.0", md.fmi_version)));
         }
@@ -116,7 +121,7 @@ impl Slave {
             &import.archive_path().join(&binary),
             &binary.display().to_string(),
         )
-        .map_err(setup)?;
+        .map_err(|e| setup(e.to_string()))?;
         take_messages();
         let instance = import
             .instantiate_cs(name, false, false)
@@ -195,7 +200,7 @@ impl Slave {
         let bad = |m: String| MasterError::Setup(format!("--set {}.{var}={value}: {m}", self.name));
         let (_, v) = self.md.variable(var).ok_or_else(|| {
             let near = self.md.closest(var, |v| {
-                matches!(v.causality, Causality::Parameter | Causality::Input)
+                matches!(v.causality, Some(Causality::Parameter | Causality::Input))
             });
             let hint = if near.is_empty() {
                 String::new()
@@ -211,7 +216,7 @@ impl Slave {
             };
             bad(format!("{} has no variable {var}{hint}", self.name))
         })?;
-        if !matches!(v.causality, Causality::Parameter | Causality::Input) {
+        if !matches!(v.causality, Some(Causality::Parameter | Causality::Input)) {
             return Err(bad("only parameters and inputs can be set".into()));
         }
         let vr = [v.value_reference];

@@ -2,9 +2,27 @@
 //! identity, the Co-Simulation interface, the default experiment, the
 //! scalar variables and the output dependencies of `<ModelStructure>`
 //! (direct feedthrough).
+//!
+//! This is the master's one reader of modelDescription.xml: `uaav run`
+//! ([`super::fmu`]), the SSP writer ([`super::ssp::write`](mod@super::ssp::write)) and `uaav swap`
+//! all read an FMU's description through [`read_model_description`] /
+//! [`ModelDescription::parse`]. The `fmi` crate parses the file again when
+//! it instantiates an FMU ([`super::fmu::Slave::load`]); that parse is the
+//! library's own, and no field of it is read here or anywhere in the
+//! master. Ours is the one kept because the importer's schema types
+//! (fmi-schema 0.8) have no `unit`, `min` or `max` on a `<Real>` variable
+//! (`uaav swap` compares units) and hold `start` as a number, where ours
+//! keeps it as written.
+//!
+//! The FMI enums are the export layer's ([`Causality`], [`Variability`] from
+//! `fmi2_export`), so that what an FMU of this project declares and what the
+//! master reads are one type. Nothing here loads a binary or knows SSP.
 
 use std::collections::HashMap;
 use std::fmt;
+use std::io::{Cursor, Read};
+
+use zip::ZipArchive;
 
 /// FMI 2.0 base type of a scalar variable.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -30,22 +48,7 @@ impl fmt::Display for VarType {
     }
 }
 
-/// FMI 2.0 causality (the attribute's value, e.g. `output`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Causality {
-    /// `parameter`.
-    Parameter,
-    /// `calculatedParameter`.
-    CalculatedParameter,
-    /// `input`.
-    Input,
-    /// `output`.
-    Output,
-    /// `local` (the default).
-    Local,
-    /// `independent` (time).
-    Independent,
-}
+pub use fmi2_export::{Causality, Variability};
 
 /// One `<ScalarVariable>`.
 #[derive(Debug, Clone, PartialEq)]
@@ -54,10 +57,12 @@ pub struct ScalarVariable {
     pub name: String,
     /// Value reference.
     pub value_reference: u32,
-    /// Causality.
-    pub causality: Causality,
-    /// `variability` attribute as written (`continuous` when absent).
-    pub variability: String,
+    /// Causality (`local` when absent); `None` for `independent`, the
+    /// causality of the time variable, which the export layer's
+    /// [`Causality`] leaves out because a model never declares it.
+    pub causality: Option<Causality>,
+    /// Variability (`continuous` when absent).
+    pub variability: Variability,
     /// Base type.
     pub var_type: VarType,
     /// `unit` of a Real, if declared.
@@ -94,33 +99,96 @@ pub struct ModelDescription {
     pub output_dependencies: HashMap<usize, Option<Vec<usize>>>,
 }
 
-/// A modelDescription.xml the master cannot use.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ModelDescriptionError(pub String);
-
-impl fmt::Display for ModelDescriptionError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "modelDescription.xml: {}", self.0)
-    }
+/// A modelDescription.xml the master cannot use, or an FMU without one.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ModelDescriptionError {
+    /// The `.fmu` is not a readable zip archive (the zip error).
+    #[error("{0}")]
+    Archive(String),
+    /// The archive has no `modelDescription.xml`.
+    #[error("no modelDescription.xml in the FMU")]
+    Missing,
+    /// The file is not XML, or not an FMI 2.0 description the master can
+    /// use (what is wrong).
+    #[error("modelDescription.xml: {0}")]
+    Invalid(String),
 }
 
-impl std::error::Error for ModelDescriptionError {}
-
 fn err(msg: impl Into<String>) -> ModelDescriptionError {
-    ModelDescriptionError(msg.into())
+    ModelDescriptionError::Invalid(msg.into())
+}
+
+/// Reads `modelDescription.xml` out of an `.fmu` archive in memory.
+pub fn read_model_description(fmu: &[u8]) -> Result<ModelDescription, ModelDescriptionError> {
+    let archive = |e: &dyn std::fmt::Display| ModelDescriptionError::Archive(e.to_string());
+    let mut zip = ZipArchive::new(Cursor::new(fmu)).map_err(|e| archive(&e))?;
+    let mut f = zip
+        .by_name("modelDescription.xml")
+        .map_err(|_| ModelDescriptionError::Missing)?;
+    let mut xml = String::new();
+    f.read_to_string(&mut xml).map_err(|e| archive(&e))?;
+    ModelDescription::parse(&xml)
+}
+
+/// An attribute that should be an `xs:double` and is not.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{attr}=\"{value}\" is not a number")]
+pub struct NotANumber {
+    /// The attribute's name.
+    pub attr: String,
+    /// Its value as written.
+    pub value: String,
+}
+
+/// The number in attribute `attr` of `node`, if there is one (also used by
+/// the SSD reader).
+pub(crate) fn attr_f64(
+    node: roxmltree::Node<'_, '_>,
+    attr: &str,
+) -> Result<Option<f64>, NotANumber> {
+    node.attribute(attr)
+        .map(|s| {
+            s.trim().parse::<f64>().map_err(|_| NotANumber {
+                attr: attr.into(),
+                value: s.into(),
+            })
+        })
+        .transpose()
 }
 
 fn parse_f64(
     node: roxmltree::Node<'_, '_>,
     attr: &str,
 ) -> Result<Option<f64>, ModelDescriptionError> {
-    node.attribute(attr)
-        .map(|s| {
-            s.trim()
-                .parse::<f64>()
-                .map_err(|_| err(format!("{attr}=\"{s}\" is not a number")))
-        })
-        .transpose()
+    attr_f64(node, attr).map_err(|e| err(e.to_string()))
+}
+
+/// A connection end that a component's description does not have as the
+/// connection needs it.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum PortError {
+    /// No variable of that name.
+    #[error("{component} has no variable {variable}")]
+    NoVariable {
+        /// The component.
+        component: String,
+        /// The connector's name.
+        variable: String,
+    },
+    /// The variable is there with another causality.
+    #[error(
+        "{component}.{variable} is not an {}",
+        if *.want == Causality::Input { "input" } else { "output" }
+    )]
+    Causality {
+        /// The component.
+        component: String,
+        /// The connector's name.
+        variable: String,
+        /// What the connection needs there: an output at its start, an
+        /// input at its end.
+        want: Causality,
+    },
 }
 
 impl ModelDescription {
@@ -161,13 +229,21 @@ impl ModelDescription {
                 .and_then(|s| s.trim().parse::<u32>().ok())
                 .ok_or_else(|| err(format!("{name}: missing or bad valueReference")))?;
             let causality = match sv.attribute("causality").unwrap_or("local") {
-                "parameter" => Causality::Parameter,
-                "calculatedParameter" => Causality::CalculatedParameter,
-                "input" => Causality::Input,
-                "output" => Causality::Output,
-                "local" => Causality::Local,
-                "independent" => Causality::Independent,
+                "parameter" => Some(Causality::Parameter),
+                "calculatedParameter" => Some(Causality::CalculatedParameter),
+                "input" => Some(Causality::Input),
+                "output" => Some(Causality::Output),
+                "local" => Some(Causality::Local),
+                "independent" => None,
                 other => return Err(err(format!("{name}: unknown causality \"{other}\""))),
+            };
+            let variability = match sv.attribute("variability").unwrap_or("continuous") {
+                "constant" => Variability::Constant,
+                "fixed" => Variability::Fixed,
+                "tunable" => Variability::Tunable,
+                "discrete" => Variability::Discrete,
+                "continuous" => Variability::Continuous,
+                other => return Err(err(format!("{name}: unknown variability \"{other}\""))),
             };
             let ty = sv
                 .children()
@@ -184,7 +260,7 @@ impl ModelDescription {
                 name: name.to_string(),
                 value_reference: vr,
                 causality,
-                variability: sv.attribute("variability").unwrap_or("continuous").into(),
+                variability,
                 var_type,
                 unit: ty.attribute("unit").map(String::from),
                 start: ty.attribute("start").map(String::from),
@@ -229,12 +305,34 @@ impl ModelDescription {
             .find(|(_, v)| v.name == name)
     }
 
+    /// Variable `name` with causality `want`, with its index: an end of a
+    /// connection of component `component` (named in the error).
+    pub fn port(
+        &self,
+        component: &str,
+        name: &str,
+        want: Causality,
+    ) -> Result<(usize, &ScalarVariable), PortError> {
+        let (i, v) = self.variable(name).ok_or_else(|| PortError::NoVariable {
+            component: component.into(),
+            variable: name.into(),
+        })?;
+        if v.causality != Some(want) {
+            return Err(PortError::Causality {
+                component: component.into(),
+                variable: name.into(),
+                want,
+            });
+        }
+        Ok((i, v))
+    }
+
     /// Indices of the outputs, in document order.
     pub fn outputs(&self) -> impl Iterator<Item = usize> + '_ {
         self.variables
             .iter()
             .enumerate()
-            .filter(|(_, v)| v.causality == Causality::Output)
+            .filter(|(_, v)| v.causality == Some(Causality::Output))
             .map(|(i, _)| i)
     }
 
@@ -299,7 +397,7 @@ impl ModelDescription {
                 Some(Some(deps)) => deps
                     .iter()
                     .copied()
-                    .filter(|&i| self.variables[i].causality != Causality::Input)
+                    .filter(|&i| self.variables[i].causality != Some(Causality::Input))
                     .collect(),
                 _ => Vec::new(),
             };
@@ -312,7 +410,7 @@ impl ModelDescription {
     /// (direct feedthrough). Undeclared dependencies mean all inputs (FMI
     /// 2.0 section 2.2.8); only inputs are returned.
     pub fn feedthrough_inputs(&self, index: usize) -> Vec<usize> {
-        let is_input = |i: &usize| self.variables[*i].causality == Causality::Input;
+        let is_input = |i: &usize| self.variables[*i].causality == Some(Causality::Input);
         match self.output_dependencies.get(&index) {
             Some(Some(deps)) => deps.iter().copied().filter(is_input).collect(),
             _ => (0..self.variables.len()).filter(is_input).collect(),
