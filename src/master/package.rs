@@ -1,23 +1,38 @@
-//! FMU archives as this project writes them (`fmu-build`, the test
-//! fixtures): deterministic zips, so an unchanged build is byte-identical.
+//! FMU archives for the host platform, on the packaging library
+//! [`fmi2_package`] (which fmu-build uses too): writing them the way
+//! fmu-build does (the test fixtures), reading their binary back, finding a
+//! built package.
 
-use std::io::Write;
+pub use fmi2_package::{read_host_binary, NotFound, Platform, ReadError, Search};
 
-use zip::write::SimpleFileOptions;
-use zip::{CompressionMethod, DateTime, ZipWriter};
+/// The host's platform, or the error the zip layer reports when FMI 2.0
+/// has no binary folder for it.
+fn host() -> zip::result::ZipResult<Platform> {
+    Platform::host().ok_or_else(|| {
+        std::io::Error::new(
+            std::io::ErrorKind::Unsupported,
+            format!(
+                "FMI 2.0 has no binary folder for {} {}",
+                std::env::consts::ARCH,
+                std::env::consts::OS
+            ),
+        )
+        .into()
+    })
+}
 
-/// An FMU archive: `modelDescription.xml`, `binaries/linux64/<id>.so` and
-/// `documentation/index.html`, in this order, with fixed timestamps
-/// (1980-01-01) and permissions.
+/// An FMU archive with `binary` for the host platform: `modelDescription.xml`,
+/// `binaries/<host platform>/<id>.<ext>` (e.g. `binaries/linux64/<id>.so`) and
+/// `documentation/index.html`, deterministic ([`fmi2_package::Fmu::write`]).
 pub fn pack_fmu(id: &str, xml: &str, binary: &[u8], doc: &str) -> zip::result::ZipResult<Vec<u8>> {
     pack_fmu_with_documentation(id, xml, binary, doc, &[])
 }
 
 /// [`pack_fmu`] with more documentation files: each `(path, bytes)` of
 /// `files` becomes `documentation/<path>` (a relative path with `/`
-/// separators, e.g. `licenses/LICENSE-MIT`), after `index.html`, in the
-/// order given, with its folders; a path that is absolute or climbs out of
-/// `documentation/` is refused.
+/// separators, e.g. `licenses/LICENSE-MIT`), sorted by path, with its
+/// folders; a path that is absolute or climbs out of `documentation/` is
+/// refused.
 pub fn pack_fmu_with_documentation(
     id: &str,
     xml: &str,
@@ -25,48 +40,31 @@ pub fn pack_fmu_with_documentation(
     doc: &str,
     files: &[(&str, &[u8])],
 ) -> zip::result::ZipResult<Vec<u8>> {
-    let mut zip = ZipWriter::new(std::io::Cursor::new(Vec::new()));
-    let file = SimpleFileOptions::default()
-        .compression_method(CompressionMethod::Deflated)
-        .last_modified_time(DateTime::default())
-        .unix_permissions(0o644);
-    let dir = file
-        .compression_method(CompressionMethod::Stored)
-        .unix_permissions(0o755);
-    zip.start_file("modelDescription.xml", file)?;
-    zip.write_all(xml.as_bytes())?;
-    zip.add_directory("binaries/", dir)?;
-    zip.add_directory("binaries/linux64/", dir)?;
-    zip.start_file(
-        format!("binaries/linux64/{id}.so"),
-        file.unix_permissions(0o755),
-    )?;
-    zip.write_all(binary)?;
-    zip.add_directory("documentation/", dir)?;
-    zip.start_file("documentation/index.html", file)?;
-    zip.write_all(doc.as_bytes())?;
-    let mut folders: Vec<String> = Vec::new();
-    for (path, bytes) in files {
-        let parts: Vec<&str> = path.split('/').collect();
-        if parts
-            .iter()
-            .any(|p| p.is_empty() || *p == "." || *p == "..")
-        {
-            return Err(std::io::Error::new(
-                std::io::ErrorKind::InvalidInput,
-                format!("documentation file `{path}` is not a plain relative path"),
-            )
-            .into());
-        }
-        for depth in 1..parts.len() {
-            let folder = format!("documentation/{}/", parts[..depth].join("/"));
-            if !folders.contains(&folder) {
-                zip.add_directory(folder.as_str(), dir)?;
-                folders.push(folder);
-            }
-        }
-        zip.start_file(format!("documentation/{path}"), file)?;
-        zip.write_all(bytes)?;
+    fmi2_package::Fmu {
+        model_identifier: id,
+        model_description: xml,
+        binaries: &[(host()?, binary)],
+        documentation: doc,
+        documentation_files: files,
     }
-    Ok(zip.finish()?.into_inner())
+    .write()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_packed_binary_reads_back_for_the_host() {
+        let Some(platform) = Platform::host() else {
+            return;
+        };
+        let fmu = pack_fmu("M", "<fmiModelDescription/>", b"library", "<html/>").unwrap();
+        assert_eq!(read_host_binary(&fmu, "M").unwrap(), b"library");
+        assert_eq!(fmi2_package::platforms(&fmu).unwrap(), [platform.folder()]);
+        assert!(read_host_binary(&fmu, "N")
+            .unwrap_err()
+            .to_string()
+            .contains(&platform.binary_path("N")));
+    }
 }
