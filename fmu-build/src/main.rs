@@ -1,19 +1,28 @@
 //! `cargo run --release -p fmu-build`: builds every FMU of the workspace.
 //!
-//! For each FMU it builds the release cdylib, writes the generated
+//! For each FMU it builds the release cdylib for [`SHIPPED_TARGET`] against
+//! glibc [`SHIPPED_GLIBC`] with cargo-zigbuild (zig as the linker, so the
+//! binary loads on Linux distributions as old as that glibc), writes the generated
 //! `modelDescription.xml` into `modelDescription/<id>.xml` (the copy kept in
 //! the repository, which a test compares against the generator) and packs
-//! `target/fmu/<id>.fmu`, with the workspace's licence texts under
-//! `documentation/licenses/`. Archives are deterministic: fixed entry order,
-//! timestamps and permissions, so an unchanged build is byte-identical.
+//! `target/fmu/<id>.fmu` with the packaging library `fmi2-package` (the
+//! binary under the platform folder of the target), with the workspace's
+//! licence texts under `documentation/licenses/`. Archives are
+//! deterministic: sorted entries, fixed timestamps and permissions, so an
+//! unchanged build is byte-identical.
+//!
+//! cargo-zigbuild finds zig as `python3 -m ziglang` or `zig` on `PATH`;
+//! unless `CARGO_ZIGBUILD_PYTHON_PATH` is set, fmu-build points it at the
+//! workspace's `.venv/bin/python` when there is one (tests/run and
+//! tools/main install ziglang there).
 
 use std::error::Error;
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use fmi2_package::{Fmu, Platform};
 use uaav::interface::closed_loop_connections;
-use uaav::master::package::pack_fmu_with_documentation;
 use uaav::master::ssp::{self, Connection, Experiment, SspFmu, SystemStructure};
 
 /// One FMU of the workspace. Its package builds the cdylib and a
@@ -28,6 +37,18 @@ struct FmuCrate {
     /// modelIdentifier: the name of the shared library inside the FMU.
     model_identifier: &'static str,
 }
+
+/// The Rust target of the shipped binaries (x86-64 Linux, `linux64`).
+const SHIPPED_TARGET: &str = "x86_64-unknown-linux-gnu";
+
+/// The glibc the shipped binaries are linked against: they need no newer
+/// one (tests/fmpy/test_documentation.py checks their symbol versions).
+const SHIPPED_GLIBC: &str = "2.17";
+
+/// How the build tools are installed, for the error when they are missing.
+const ZIGBUILD_HELP: &str = "it needs cargo-zigbuild and zig (the ziglang wheel): \
+    `ensure_zigbuild` of tests/lib.sh installs both at their pinned versions (tests/run and \
+    tools/main run it)";
 
 /// The licence texts at the workspace root that every FMU carries as
 /// `documentation/licenses/<name>` (its documentation page links them).
@@ -82,13 +103,35 @@ fn run() -> Result<(), Box<dyn Error>> {
 
     let packages: Vec<&str> = FMUS.iter().flat_map(|f| ["-p", f.package]).collect();
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let status = Command::new(cargo)
+    // The describe binaries run here: built for the host.
+    let status = Command::new(&cargo)
         .current_dir(&workspace)
-        .args(["build", "--release", "--locked", "--lib", "--bins"])
+        .args(["build", "--release", "--locked", "--bins"])
         .args(&packages)
         .status()?;
     if !status.success() {
         return Err(format!("cargo build of {packages:?} failed ({status})").into());
+    }
+    // The shipped cdylibs: for SHIPPED_TARGET against glibc SHIPPED_GLIBC.
+    let platform = Platform::from_target(SHIPPED_TARGET)
+        .ok_or_else(|| format!("{SHIPPED_TARGET} has no FMI 2.0 platform folder"))?;
+    let mut zigbuild = Command::new(&cargo);
+    zigbuild
+        .current_dir(&workspace)
+        .args(["zigbuild", "--release", "--locked", "--lib", "--target"])
+        .arg(format!("{SHIPPED_TARGET}.{SHIPPED_GLIBC}"))
+        .args(&packages);
+    let venv_python = workspace.join(".venv").join("bin").join("python");
+    if std::env::var_os("CARGO_ZIGBUILD_PYTHON_PATH").is_none() && venv_python.is_file() {
+        zigbuild.env("CARGO_ZIGBUILD_PYTHON_PATH", &venv_python);
+    }
+    let status = zigbuild
+        .status()
+        .map_err(|e| format!("cannot start cargo zigbuild: {e}"))?;
+    if !status.success() {
+        return Err(
+            format!("cargo zigbuild of {packages:?} failed ({status}); {ZIGBUILD_HELP}").into(),
+        );
     }
 
     let out_dir = target.join("fmu");
@@ -115,16 +158,18 @@ fn run() -> Result<(), Box<dyn Error>> {
             xml.as_bytes(),
         )?;
         let lib = target
+            .join(SHIPPED_TARGET)
             .join("release")
-            .join(format!("lib{}.so", fmu.package.replace('-', "_")));
+            .join(platform.cdylib_file_name(fmu.package));
         let binary = fs::read(&lib).map_err(|e| format!("{}: {e}", lib.display()))?;
-        let archive = pack_fmu_with_documentation(
-            fmu.model_identifier,
-            &xml,
-            &binary,
-            &describe(&target, fmu.package, &["--doc"])?,
-            &documentation,
-        )?;
+        let archive = Fmu {
+            model_identifier: fmu.model_identifier,
+            model_description: &xml,
+            binaries: &[(platform, &binary)],
+            documentation: &describe(&target, fmu.package, &["--doc"])?,
+            documentation_files: &documentation,
+        }
+        .write()?;
         let path = out_dir.join(format!("{}.fmu", fmu.model_identifier));
         write_if_changed(&path, &archive)?;
         println!("fmu-build: {} ({} bytes)", path.display(), archive.len());
