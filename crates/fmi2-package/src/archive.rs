@@ -225,26 +225,16 @@ mod tests {
 
     #[test]
     fn entries_are_sorted_and_the_bytes_do_not_depend_on_the_order_given() {
-        let a = fmu(
-            &[(Platform::WIN64, b"dll"), (Platform::LINUX64, b"so")],
-            &[
-                ("licenses/B", b"b"),
-                ("licenses/A", b"a"),
-                ("notes.txt", b"n"),
-            ],
-        )
-        .write()
-        .unwrap();
-        let b = fmu(
-            &[(Platform::LINUX64, b"so"), (Platform::WIN64, b"dll")],
-            &[
-                ("notes.txt", b"n"),
-                ("licenses/A", b"a"),
-                ("licenses/B", b"b"),
-            ],
-        )
-        .write()
-        .unwrap();
+        let mut binaries = [(Platform::WIN64, &b"dll"[..]), (Platform::LINUX64, b"so")];
+        let mut files = [
+            ("licenses/B", &b"b"[..]),
+            ("licenses/A", b"a"),
+            ("notes.txt", b"n"),
+        ];
+        let a = fmu(&binaries, &files).write().unwrap();
+        binaries.reverse();
+        files.reverse();
+        let b = fmu(&binaries, &files).write().unwrap();
         assert_eq!(a, b);
         assert_eq!(
             names(&a),

@@ -16,31 +16,19 @@ enum Os {
 }
 
 impl Platform {
+    const fn new(folder: &'static str, os: Os) -> Platform {
+        Platform { folder, os }
+    }
     /// x86-64 Linux.
-    pub const LINUX64: Platform = Platform {
-        folder: "linux64",
-        os: Os::Linux,
-    };
+    pub const LINUX64: Platform = Platform::new("linux64", Os::Linux);
     /// 32-bit x86 Linux.
-    pub const LINUX32: Platform = Platform {
-        folder: "linux32",
-        os: Os::Linux,
-    };
+    pub const LINUX32: Platform = Platform::new("linux32", Os::Linux);
     /// x86-64 Windows.
-    pub const WIN64: Platform = Platform {
-        folder: "win64",
-        os: Os::Windows,
-    };
+    pub const WIN64: Platform = Platform::new("win64", Os::Windows);
     /// 32-bit x86 Windows.
-    pub const WIN32: Platform = Platform {
-        folder: "win32",
-        os: Os::Windows,
-    };
+    pub const WIN32: Platform = Platform::new("win32", Os::Windows);
     /// x86-64 macOS.
-    pub const DARWIN64: Platform = Platform {
-        folder: "darwin64",
-        os: Os::Darwin,
-    };
+    pub const DARWIN64: Platform = Platform::new("darwin64", Os::Darwin);
     /// Every platform FMI 2.0 names that this crate knows.
     pub const ALL: [Platform; 5] = [
         Platform::LINUX64,
