@@ -1,8 +1,8 @@
 //! `uaav paper`: the paper's simulation (docs/design.md §6, §7) from one command.
 //!
-//! Finds the SSP package ([`find_package`]: the one given, else built with
-//! fmu-build from the source tree this binary was built from, else the
-//! built package of the working directory), runs the closed loop through it
+//! Finds the SSP package fmu-build wrote ([`find_package`]: the one given,
+//! else the first found by the packaging library's search; it builds
+//! nothing), runs the closed loop through it
 //! with the project's master twice (the paper's observer, `observer.order = 1`, and
 //! ours, `observer.order = 2`), and writes into the output folder:
 //! `results.csv` (order 1), `results_order2.csv`, `summary.json` (the
@@ -11,7 +11,6 @@
 
 use std::fmt;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 use std::time::Instant;
 
 use crate::master::{self, RunConfig, RunResult, Scheme, StartValue};
@@ -121,7 +120,7 @@ impl Scenario {
 /// Why the paper job failed.
 #[derive(Debug)]
 pub enum PaperError {
-    /// Finding or building the SSP package failed.
+    /// The SSP package cannot be found.
     Build(String),
     /// The request cannot be run as given.
     Config(String),
@@ -159,19 +158,21 @@ impl From<report::ReportError> for PaperError {
     }
 }
 
-/// The workspace this binary was built from.
-fn workspace() -> &'static Path {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-}
-
 /// The package's file name as fmu-build writes it.
 pub const PACKAGE: &str = "UaavClosedLoop.ssp";
 
-/// The SSP package to run: `given` if any (it must exist); else, when the
-/// source tree this binary was built from is still there and cargo runs,
-/// `target/fmu/UaavClosedLoop.ssp` after building it with fmu-build (cargo
-/// decides whether anything is stale); else `target/fmu/UaavClosedLoop.ssp`
-/// or `UaavClosedLoop.ssp` of the working directory, as built earlier.
+/// The environment variable naming the folder that holds [`PACKAGE`].
+pub const PACKAGE_DIR_VAR: &str = "UAAV_PACKAGE_DIR";
+
+/// The command that builds the packages.
+pub const BUILD_COMMAND: &str = "cargo run --release -p fmu-build";
+
+/// The SSP package to run, as fmu-build built it (nothing is built here):
+/// `given` if any (it must exist); else [`PACKAGE`] in the folder
+/// `UAAV_PACKAGE_DIR` names when it is set; else the first of: next to
+/// this executable, `../fmu/` from it (`target/fmu/` for a cargo-built
+/// `target/release/uaav`), `target/fmu/` and `.` of the working directory
+/// ([`crate::master::package::Search`]).
 pub fn find_package(given: Option<&Path>) -> Result<PathBuf, PaperError> {
     if let Some(p) = given {
         return if p.is_file() {
@@ -183,58 +184,14 @@ pub fn find_package(given: Option<&Path>) -> Result<PathBuf, PaperError> {
             )))
         };
     }
-    let built = if workspace().join("fmu-build").join("Cargo.toml").is_file() {
-        Some(build_package())
-    } else {
-        None
-    };
-    let tree = built.is_some();
-    match built {
-        Some(Ok(p)) => return Ok(p),
-        Some(Err(PaperError::Build(m))) if m.starts_with("cannot start cargo") => {}
-        Some(Err(e)) => return Err(e),
-        None => {}
-    }
-    let here = [
-        Path::new("target").join("fmu").join(PACKAGE),
-        PathBuf::from(PACKAGE),
-    ];
-    here.iter().find(|p| p.is_file()).cloned().ok_or_else(|| {
-        PaperError::Build(format!(
-            "no package to run: give --ssp PATH/{PACKAGE} (fmu-build writes \
-             target/fmu/{PACKAGE}; this binary's source tree {} {})",
-            workspace().display(),
-            if tree {
-                "is there, but cargo cannot be started"
-            } else {
-                "is not there"
-            }
-        ))
-    })
-}
-
-/// `target/fmu/UaavClosedLoop.ssp`, after building it with fmu-build.
-pub fn build_package() -> Result<PathBuf, PaperError> {
-    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let status = Command::new(cargo)
-        .current_dir(workspace())
-        .args(["run", "--release", "--locked", "-q", "-p", "fmu-build"])
-        .status()
-        .map_err(|e| PaperError::Build(format!("cannot start cargo: {e}")))?;
-    if !status.success() {
-        return Err(PaperError::Build(format!("fmu-build failed ({status})")));
-    }
-    let target = std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .map(|p| {
-            if p.is_absolute() {
-                p
-            } else {
-                workspace().join(p)
-            }
+    crate::master::package::Search::new(PACKAGE_DIR_VAR)
+        .find(PACKAGE)
+        .map_err(|e| {
+            PaperError::Build(format!(
+                "{e}: build the packages first with `{BUILD_COMMAND}` (it writes \
+                 target/fmu/{PACKAGE}), or give --ssp PATH/{PACKAGE}"
+            ))
         })
-        .unwrap_or_else(|| workspace().join("target"));
-    Ok(target.join("fmu").join(PACKAGE))
 }
 
 /// One closed-loop run of `ssp` with the scenario, the observer order and
@@ -328,4 +285,39 @@ pub fn paper(config: &PaperConfig) -> Result<PaperOutput, PaperError> {
     )?;
     files.push(path);
     Ok(PaperOutput { summary, files })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_package_is_found_in_the_folder_the_variable_names_or_the_error_says_how_to_build_it() {
+        let dir = std::env::temp_dir().join(format!("uaav-paper-find-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        // No other test of this binary reads the variable.
+        std::env::set_var(PACKAGE_DIR_VAR, &dir);
+        let missing = find_package(None).unwrap_err().to_string();
+        std::fs::write(dir.join(PACKAGE), b"").unwrap();
+        let found = find_package(None);
+        std::env::remove_var(PACKAGE_DIR_VAR);
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert!(
+            missing.starts_with(&format!(
+                "the SSP package: no {PACKAGE} in {}",
+                dir.display()
+            )),
+            "{missing}"
+        );
+        assert!(
+            missing.contains("build the packages first with `cargo run --release -p fmu-build`"),
+            "{missing}"
+        );
+        assert_eq!(found.unwrap(), dir.join(PACKAGE));
+        let given = find_package(Some(Path::new("no/such.ssp"))).unwrap_err();
+        assert_eq!(
+            given.to_string(),
+            "the SSP package: --ssp no/such.ssp: no such file"
+        );
+    }
 }

@@ -102,8 +102,9 @@ def test_default_scenario_reproduces_the_paper_numbers():
 
 
 def test_the_installed_binary_runs_the_package_it_is_given_or_finds(tmp_path):
-    """A copy of `uaav` with no cargo on PATH: the package of --ssp, else the one of the
-    working directory; --set reaches both runs; errors say what to do."""
+    """A copy of `uaav` away from the build (and with no cargo on PATH: it builds nothing
+    anyway): the package of --ssp, else the one of the working directory; --set reaches
+    both runs; errors say what to do."""
     import os
     import shutil
     exe = tmp_path / "bin" / "uaav"
@@ -119,10 +120,19 @@ def test_the_installed_binary_runs_the_package_it_is_given_or_finds(tmp_path):
         return subprocess.run([str(exe), "paper", "-q", *map(str, args)], cwd=work, env=env,
                               capture_output=True, text=True)
 
-    if shutil.which("cargo", path=env["PATH"]) is not None:
-        pytest.skip("cargo is in /usr/bin: the copy would build the package from its source tree")
     p = run("--out", tmp_path / "none")
     assert p.returncode == 1 and "give --ssp PATH/UaavClosedLoop.ssp" in p.stderr, p.stderr
+    assert "build the packages first with `cargo run --release -p fmu-build`" in p.stderr, p.stderr
+    assert not (tmp_path / "none").exists()
+    # UAAV_PACKAGE_DIR names the one folder looked in.
+    env["UAAV_PACKAGE_DIR"] = str(ssp.parent)
+    p = run("--out", tmp_path / "by-variable")
+    assert p.returncode == 0, p.stderr
+    assert json.load(open(tmp_path / "by-variable" / "summary.json"))["package"] == str(ssp)
+    env["UAAV_PACKAGE_DIR"] = str(work)
+    p = run("--out", tmp_path / "none")
+    assert p.returncode == 1 and "(the folder UAAV_PACKAGE_DIR names)" in p.stderr, p.stderr
+    del env["UAAV_PACKAGE_DIR"]
     p = run("--out", tmp_path / "given", "--ssp", ssp, "--set", "controller.controller.k2=5")
     assert p.returncode == 0, p.stderr
     assert "max |e_x| after 0.5 s: order 1 " in p.stdout and " mm, order 2 " in p.stdout, p.stdout

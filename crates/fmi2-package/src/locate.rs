@@ -56,11 +56,18 @@ impl Search {
         &self.dirs
     }
 
-    /// The first `<dir>/<file_name>` that is a file.
+    /// The first `<dir>/<file_name>` that is a file (`<file_name>` alone
+    /// for the folder `.`).
     pub fn find(&self, file_name: &str) -> Result<PathBuf, NotFound> {
         self.dirs
             .iter()
-            .map(|d| d.join(file_name))
+            .map(|d| {
+                if d == Path::new(".") {
+                    PathBuf::from(file_name)
+                } else {
+                    d.join(file_name)
+                }
+            })
             .find(|p| p.is_file())
             .ok_or_else(|| NotFound {
                 file_name: file_name.to_string(),
@@ -155,7 +162,7 @@ mod tests {
         // The variable is private to this test.
         std::env::set_var("FMI2_PACKAGE_TEST_DIR", &dir);
         let s = Search::new("FMI2_PACKAGE_TEST_DIR").also("/elsewhere");
-        assert_eq!(s.dirs(), [dir.clone()]);
+        assert_eq!(s.dirs(), std::slice::from_ref(&dir));
         assert_eq!(s.find("P.fmu").unwrap(), dir.join("P.fmu"));
         let e = s.find("Q.fmu").unwrap_err();
         assert_eq!(
