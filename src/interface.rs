@@ -76,11 +76,12 @@ pub fn closed_loop_wiring(
 /// What both FMUs' documentation pages say about the package: the licence
 /// texts fmu-build packs into the FMU (relative to `documentation/`, the
 /// files the `license` attribute names), where the FMU comes from, and the
-/// platforms of its binaries. The glibc version is the newest symbol
-/// version the release libraries need (`objdump -T
-/// target/release/libuaav_plant.so | grep -o 'GLIBC_[0-9.]*' | sort -V |
-/// tail -1`, the same for the controller); tests/fmpy/test_documentation.py
-/// compares it with the packed libraries.
+/// platforms of its binaries. fmu-build links the shipped libraries against
+/// glibc 2.17 (cargo-zigbuild, target `x86_64-unknown-linux-gnu.2.17`), so
+/// the newest glibc symbol version they need is at most 2.17 (`objdump -T
+/// target/x86_64-unknown-linux-gnu/release/libuaav_plant.so | grep -o
+/// 'GLIBC_[0-9.]*' | sort -V | tail -1`, the same for the controller);
+/// tests/fmpy/test_documentation.py checks the packed libraries against it.
 pub mod package {
     /// The licence texts, relative to `documentation/`.
     pub const LICENSE_FILES: [&str; 2] = ["licenses/LICENSE-MIT", "licenses/LICENSE-APACHE"];
@@ -89,5 +90,6 @@ pub mod package {
         <code>README.md</code>; its <code>CHANGELOG.md</code> lists the versions";
     /// The platforms of the binaries, as HTML.
     pub const PLATFORMS_HTML: &str = "<code>linux64</code> only: x86-64 Linux with glibc \
-        2.34 or newer; no sources, no other platform";
+        2.17 or newer (RHEL/CentOS 7 and later, Rocky/Alma Linux 8+, Ubuntu 14.04+, \
+        Debian 8+, SLES 12+); no sources, no other platform";
 }

@@ -147,14 +147,29 @@ def test_unconnected_inputs_are_listed_as_such(identifier):
     assert listed == [v.name for v in md.modelVariables if v.causality == "input"]
 
 
-def newest_glibc(identifier: str) -> str:
-    """The newest GLIBC_x.y symbol version the packed library needs."""
+def glibc_versions(identifier: str) -> set:
+    """Every GLIBC_x.y symbol version the packed library's dynamic symbols
+    need (`objdump -T`), as tuples of ints."""
     with tempfile.TemporaryDirectory() as tmp:
         with zipfile.ZipFile(fmu_path(identifier)) as z:
             so = z.extract(f"binaries/linux64/{identifier}.so", tmp)
         out = subprocess.run(["objdump", "-T", so], capture_output=True, text=True, check=True).stdout
-    versions = set(re.findall(r"GLIBC_([0-9.]+)", out))
-    return max(versions, key=lambda v: tuple(int(p) for p in v.split(".")))
+    return {tuple(int(p) for p in v.split(".")) for v in re.findall(r"GLIBC_([0-9.]+)", out)}
+
+
+def shipped_glibc() -> str:
+    """The glibc fmu-build links the shipped binaries against (SHIPPED_GLIBC)."""
+    text = (ROOT / "fmu-build" / "src" / "main.rs").read_text()
+    return re.search(r'const SHIPPED_GLIBC: &str = "([0-9.]+)";', text).group(1)
+
+
+@pytest.mark.parametrize("identifier", FMUS)
+def test_no_symbol_of_the_packed_binary_needs_a_glibc_newer_than_2_17(identifier):
+    versions = glibc_versions(identifier)
+    assert versions, "objdump -T shows no GLIBC symbol version: not a glibc library?"
+    newest = max(versions)
+    print(f"{identifier}: newest GLIBC symbol version {'.'.join(map(str, newest))}")
+    assert newest <= (2, 17), sorted(versions)
 
 
 @pytest.mark.parametrize("identifier", FMUS)
@@ -166,5 +181,9 @@ def test_platform_statement_matches_the_packed_binary(identifier):
     assert about["platforms"].startswith("linux64 only")
     stated = re.search(r"glibc (\d+(?:\.\d+)+) or newer", about["platforms"])
     assert stated, about["platforms"]
-    assert stated.group(1) == newest_glibc(identifier), \
-        "the binary needs another glibc: update PLATFORMS_HTML in the FMU's src/lib.rs"
+    # The page states the glibc fmu-build links against, and the binary
+    # needs no newer one.
+    assert stated.group(1) == shipped_glibc(), \
+        "fmu-build links against another glibc: update PLATFORMS_HTML in src/interface.rs"
+    assert max(glibc_versions(identifier)) <= tuple(int(p) for p in stated.group(1).split(".")), \
+        "the binary needs a newer glibc than its page states"

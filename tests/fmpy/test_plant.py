@@ -2,12 +2,13 @@
 
 import hashlib
 import subprocess
+import zipfile
 
 import numpy as np
 import pytest
 from fmpy import read_model_description, simulate_fmu
 
-from conftest import ROOT
+from conftest import FMU_DIR, ROOT, target_dir
 from master import STATE, TAU
 DIST = ["disturbance." + c for c in "XYZKMN"]
 UNITS = {"eta.x": "m", "eta.z": "m", "eta.theta": "rad", "nu.u": "m/s", "nu.q": "rad/s",
@@ -90,7 +91,16 @@ def test_invalid_parameter_is_refused(plant_fmu):
 
 
 def test_fmu_build_is_byte_identical_when_nothing_changed(plant_fmu):
-    before = hashlib.sha256(plant_fmu.read_bytes()).hexdigest()
+    """Both FMUs and the SSP; each FMU packs the library fmu-build linked
+    against the old glibc (target/x86_64-unknown-linux-gnu/release), not the
+    host build the Rust tests use."""
+    packages = [FMU_DIR / n for n in ("UaavPlant.fmu", "UaavController.fmu", "UaavClosedLoop.ssp")]
+    before = [hashlib.sha256(p.read_bytes()).hexdigest() for p in packages]
     subprocess.run(["cargo", "run", "--release", "--locked", "-q", "-p", "fmu-build"], cwd=ROOT, check=True)
-    after = hashlib.sha256(plant_fmu.read_bytes()).hexdigest()
+    after = [hashlib.sha256(p.read_bytes()).hexdigest() for p in packages]
     assert before == after
+    for identifier, crate in (("UaavPlant", "uaav_plant"), ("UaavController", "uaav_controller")):
+        with zipfile.ZipFile(FMU_DIR / f"{identifier}.fmu") as z:
+            packed = z.read(f"binaries/linux64/{identifier}.so")
+        shipped = target_dir() / "x86_64-unknown-linux-gnu" / "release" / f"lib{crate}.so"
+        assert packed == shipped.read_bytes(), identifier
