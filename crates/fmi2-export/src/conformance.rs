@@ -108,20 +108,10 @@ pub struct ProbeVariables {
     pub set_string: [Option<SetProbe<String>>; 3],
 }
 
-/// Whether `v` has a setter.
-fn has_setter<M>(v: &Variable<M>) -> bool {
-    match &v.value {
-        Value::Real { set, .. } => set.is_some(),
-        Value::Integer { set, .. } => set.is_some(),
-        Value::Boolean { set, .. } => set.is_some(),
-        Value::String { set, .. } => set.is_some(),
-    }
-}
-
 /// Whether the standard lets the environment set `v` in `state` (one of
 /// [`SET_STATES`]), for the parameters and inputs the probes use.
 fn settable_in<M>(v: &Variable<M>, state: State) -> bool {
-    if v.variability == Variability::Constant || !has_setter(v) {
+    if v.variability == Variability::Constant || !v.value.has_setter() {
         return false;
     }
     let exact = v.effective_initial() == Some(Initial::Exact);

@@ -225,12 +225,7 @@ pub fn check_declaration<M: Model>() -> Result<(), Vec<String>> {
                     v.effective_initial(),
                     Some(Initial::Exact | Initial::Approx)
                 ));
-        let has_setter = match &v.value {
-            Value::Real { set, .. } => set.is_some(),
-            Value::Integer { set, .. } => set.is_some(),
-            Value::Boolean { set, .. } => set.is_some(),
-            Value::String { set, .. } => set.is_some(),
-        };
+        let has_setter = v.value.has_setter();
         if settable && !has_setter && v.causality != Causality::Local {
             p(format!("`{n}` is a {:?} but has no setter", v.causality));
         }

@@ -363,13 +363,7 @@ impl<M: Model> Instance<M> {
                 self.state
             ));
         }
-        let has_setter = match &v.value {
-            Value::Real { set, .. } => set.is_some(),
-            Value::Integer { set, .. } => set.is_some(),
-            Value::Boolean { set, .. } => set.is_some(),
-            Value::String { set, .. } => set.is_some(),
-        };
-        if !has_setter {
+        if !v.value.has_setter() {
             return Err(format!("{} has no setter", this()));
         }
         match (&v.value, value) {

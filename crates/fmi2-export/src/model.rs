@@ -108,6 +108,49 @@ impl<M> Value<M> {
             Value::String { .. } => "String",
         }
     }
+
+    /// Whether the environment can set the variable: the setter is `Some`.
+    pub const fn has_setter(&self) -> bool {
+        match self {
+            Value::Real { set, .. } => set.is_some(),
+            Value::Integer { set, .. } => set.is_some(),
+            Value::Boolean { set, .. } => set.is_some(),
+            Value::String { set, .. } => set.is_some(),
+        }
+    }
+
+    /// A `<Real>` without unit or limits (add them with [`Variable::unit`],
+    /// [`Variable::bounds`]).
+    pub const fn real(get: fn(&M) -> f64, set: Option<fn(&mut M, f64)>) -> Self {
+        Value::Real {
+            unit: None,
+            display_unit: None,
+            min: None,
+            max: None,
+            get,
+            set,
+        }
+    }
+
+    /// An `<Integer>` without limits (add them with [`Variable::integer_bounds`]).
+    pub const fn integer(get: fn(&M) -> i32, set: Option<fn(&mut M, i32)>) -> Self {
+        Value::Integer {
+            min: None,
+            max: None,
+            get,
+            set,
+        }
+    }
+
+    /// A `<Boolean>`.
+    pub const fn boolean(get: fn(&M) -> bool, set: Option<fn(&mut M, bool)>) -> Self {
+        Value::Boolean { get, set }
+    }
+
+    /// A `<String>`.
+    pub const fn string(get: fn(&M) -> &str, set: Option<fn(&mut M, &str)>) -> Self {
+        Value::String { get, set }
+    }
 }
 
 /// One model variable. Its value reference is its position in
@@ -230,6 +273,149 @@ impl ModelError {
             message: message.into(),
             stopped_at: Some(at),
         }
+    }
+}
+
+/// Constructors, `const` so that a model declares its variables in a
+/// `static`: pick the causality, then refine with the builder methods.
+/// Name the model type in the path (an alias does it once), so that the
+/// accessor closures need no annotations, e.g.
+///
+/// ```
+/// # use fmi2_export::{Value, Variable};
+/// # struct Spring { x: f64, force: f64 }
+/// type Var = Variable<Spring>;
+/// static VARIABLES: [Var; 2] = [
+///     Var::input(
+///         "force",
+///         "External force",
+///         Value::real(|m| m.force, Some(|m, v| m.force = v)),
+///     )
+///     .unit("N")
+///     .bounds(Some(-1e6), Some(1e6)),
+///     Var::output("x", "Position", Value::real(|m| m.x, None))
+///         .unit("m")
+///         .depends_on(&["force"]),
+/// ];
+/// ```
+///
+/// Each leaves `initial` to FMI's default and `depends_on` empty; the
+/// variability is the usual one of the causality (continuous for a Real
+/// input or output, discrete for the other types, fixed for parameters).
+impl<M> Variable<M> {
+    /// A variable of any causality and variability.
+    pub const fn new(
+        name: &'static str,
+        description: &'static str,
+        causality: Causality,
+        variability: Variability,
+        value: Value<M>,
+    ) -> Self {
+        Self {
+            name,
+            description,
+            causality,
+            variability,
+            initial: None,
+            value,
+            depends_on: &[],
+        }
+    }
+
+    /// An input: continuous if Real, else discrete.
+    pub const fn input(name: &'static str, description: &'static str, value: Value<M>) -> Self {
+        let variability = Self::time_variability(&value);
+        Self::new(name, description, Causality::Input, variability, value)
+    }
+
+    /// An output: continuous if Real, else discrete (`initial` calculated
+    /// by FMI's default).
+    pub const fn output(name: &'static str, description: &'static str, value: Value<M>) -> Self {
+        let variability = Self::time_variability(&value);
+        Self::new(name, description, Causality::Output, variability, value)
+    }
+
+    /// A fixed parameter (make it tunable with [`Variable::variability`]).
+    pub const fn parameter(name: &'static str, description: &'static str, value: Value<M>) -> Self {
+        Self::new(
+            name,
+            description,
+            Causality::Parameter,
+            Variability::Fixed,
+            value,
+        )
+    }
+
+    /// Continuous for a Real, discrete for the other types (FMI 2.0 allows
+    /// continuous only for Real).
+    const fn time_variability(value: &Value<M>) -> Variability {
+        match value {
+            Value::Real { .. } => Variability::Continuous,
+            _ => Variability::Discrete,
+        }
+    }
+
+    /// With another variability.
+    pub const fn variability(mut self, variability: Variability) -> Self {
+        self.variability = variability;
+        self
+    }
+
+    /// With an explicit `initial`.
+    pub const fn initial(mut self, initial: Initial) -> Self {
+        self.initial = Some(initial);
+        self
+    }
+
+    /// An output with direct feedthrough from the inputs named.
+    pub const fn depends_on(mut self, inputs: &'static [&'static str]) -> Self {
+        self.depends_on = inputs;
+        self
+    }
+
+    /// A Real's unit (a name of [`ModelInfo::units`]); panics (at compile
+    /// time in a `static`) for another type.
+    pub const fn unit(mut self, name: &'static str) -> Self {
+        match &mut self.value {
+            Value::Real { unit, .. } => *unit = Some(name),
+            _ => panic!("only a Real has a unit"),
+        }
+        self
+    }
+
+    /// A Real's display unit (one of its unit's); panics for another type.
+    pub const fn display_unit(mut self, name: &'static str) -> Self {
+        match &mut self.value {
+            Value::Real { display_unit, .. } => *display_unit = Some(name),
+            _ => panic!("only a Real has a display unit"),
+        }
+        self
+    }
+
+    /// A Real's `min` and `max` (inclusive; `None`: unbounded); panics for
+    /// another type.
+    pub const fn bounds(mut self, lower: Option<f64>, upper: Option<f64>) -> Self {
+        match &mut self.value {
+            Value::Real { min, max, .. } => {
+                *min = lower;
+                *max = upper;
+            }
+            _ => panic!("bounds: not a Real (use integer_bounds)"),
+        }
+        self
+    }
+
+    /// An Integer's `min` and `max` (inclusive; `None`: unbounded); panics
+    /// for another type.
+    pub const fn integer_bounds(mut self, lower: Option<i32>, upper: Option<i32>) -> Self {
+        match &mut self.value {
+            Value::Integer { min, max, .. } => {
+                *min = lower;
+                *max = upper;
+            }
+            _ => panic!("integer_bounds: not an Integer"),
+        }
+        self
     }
 }
 

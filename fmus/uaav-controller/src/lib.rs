@@ -18,9 +18,10 @@
 //!   which is right under Gauss–Seidel exchange only; logged once under
 //!   `logExchange`.
 
+use fmi2_export::Initial::Calculated;
 use fmi2_export::{
-    export_fmi2, Causality, Connection, DefaultExperiment, Documentation, Initial, Log, Model,
-    ModelError, ModelInfo, Value, Variability, Variable,
+    export_fmi2, Connection, DefaultExperiment, Documentation, Log, Model, ModelError, ModelInfo,
+    Value, Variable,
 };
 use nalgebra::Vector6;
 use serde::{Deserialize, Serialize};
@@ -311,99 +312,8 @@ const ESTIMATE_DEPS: [&str; 18] = concat(STATE_INPUTS, APPLIED_INPUTS);
 /// τ X, Y, Z, M (eq 21): tracking and the estimate.
 const CONTROL_DEPS: [&str; 30] = concat(TRACKING_DEPS, APPLIED_INPUTS);
 
-/// A Real input; `$on_set` records what setting it means for the next
-/// sample.
-macro_rules! input {
-    ($name:literal, $unit:literal, $desc:literal, |$m:ident| $place:expr) => {
-        input!($name, $unit, $desc, |$m| $place, {})
-    };
-    ($name:literal, $unit:literal, $desc:literal, |$m:ident| $place:expr, $on_set:block) => {
-        Variable {
-            name: $name,
-            description: $desc,
-            causality: Causality::Input,
-            variability: Variability::Continuous,
-            initial: None,
-            value: Value::Real {
-                unit: Some($unit),
-                display_unit: None,
-                min: None,
-                max: None,
-                get: |$m: &UaavController| $place,
-                set: Some(|$m: &mut UaavController, v: f64| {
-                    $place = v;
-                    $on_set
-                }),
-            },
-            depends_on: &[],
-        }
-    };
-}
-
-/// A measured-state input: setting it makes the inputs a new measurement.
-macro_rules! state_input {
-    ($name:literal, $unit:literal, $desc:literal, $i:literal) => {
-        input!($name, $unit, $desc, |m| m.measured[$i], {
-            m.state_fresh = true;
-        })
-    };
-}
-
-/// An applied-τ input: setting it tells the observer that channel.
-macro_rules! applied_input {
-    ($name:literal, $unit:literal, $desc:literal, $i:literal) => {
-        input!($name, $unit, $desc, |m| m.applied[$i], {
-            m.applied_set |= 1 << $i;
-        })
-    };
-}
-
-/// A Real output of the current sample.
-macro_rules! output {
-    ($name:literal, $unit:literal, $deps:expr, $desc:literal, |$m:ident| $value:expr) => {
-        Variable {
-            name: $name,
-            description: $desc,
-            causality: Causality::Output,
-            variability: Variability::Continuous,
-            initial: Some(Initial::Calculated),
-            value: Value::Real {
-                unit: Some($unit),
-                display_unit: None,
-                min: None,
-                max: None,
-                get: |$m: &UaavController| $value,
-                set: None,
-            },
-            depends_on: $deps,
-        }
-    };
-}
-
-/// An Integer parameter holding an enumeration code.
-macro_rules! code {
-    ($name:literal, $max:expr, $desc:literal, $ty:ident, |$m:ident| $place:expr) => {
-        Variable {
-            name: $name,
-            description: $desc,
-            causality: Causality::Parameter,
-            variability: Variability::Fixed,
-            initial: None,
-            value: Value::Integer {
-                min: Some(0),
-                max: Some($max),
-                get: |$m: &UaavController| $place.code(),
-                set: Some(|$m: &mut UaavController, v: i32| {
-                    // The layer has checked v against min/max already.
-                    if let Some(c) = $ty::from_code(v) {
-                        $place = c;
-                    }
-                }),
-            },
-            depends_on: &[],
-        }
-    };
-}
+/// The declaration's constructors, with the model type fixed.
+type Var = Variable<UaavController>;
 
 /// Builds [`VARIABLES`]: the interface of docs/design.md §5, the controller's own
 /// parameters (`$own`) and the nominal model's vehicle parameters
@@ -413,63 +323,64 @@ macro_rules! declare_variables {
         /// Every variable of UaavController, in value-reference order (vr = index + 1).
         pub static VARIABLES: &[Variable<UaavController>] = &[
             // --- control outputs (direct feedthrough) ---------------------
-            output!("tau.X", "N", &CONTROL_DEPS, "Control surge force, body x (eq 21, 28)", |m| m.out.tau[0]),
-            output!("tau.Y", "N", &CONTROL_DEPS, "Control sway force, body y", |m| m.out.tau[1]),
-            output!("tau.Z", "N", &CONTROL_DEPS, "Control heave force, body z", |m| m.out.tau[2]),
-            output!("tau.K", "N.m", &STATE_INPUTS, "Control roll moment (roll/yaw PD regulator)", |m| m.out.tau[3]),
-            output!("tau.M", "N.m", &CONTROL_DEPS, "Control pitch moment", |m| m.out.tau[4]),
-            output!("tau.N", "N.m", &STATE_INPUTS, "Control yaw moment (roll/yaw PD regulator)", |m| m.out.tau[5]),
-            output!("disturbanceEstimate.X", "N", &ESTIMATE_DEPS, "Observer estimate of the surge disturbance force", |m| m.out.disturbance_estimate[0]),
-            output!("disturbanceEstimate.Y", "N", &ESTIMATE_DEPS, "Observer estimate of the sway disturbance force", |m| m.out.disturbance_estimate[1]),
-            output!("disturbanceEstimate.Z", "N", &ESTIMATE_DEPS, "Observer estimate of the heave disturbance force", |m| m.out.disturbance_estimate[2]),
-            output!("disturbanceEstimate.M", "N.m", &ESTIMATE_DEPS, "Observer estimate of the pitch disturbance moment", |m| m.out.disturbance_estimate[3]),
-            output!("reference.x", "m", &REFERENCE_INPUTS, "Desired north position x_d", |m| m.out.reference[0]),
-            output!("reference.y", "m", &REFERENCE_INPUTS, "Desired east position y_d", |m| m.out.reference[1]),
-            output!("reference.z", "m", &REFERENCE_INPUTS, "Desired down position z_d = -h_d (NED)", |m| m.out.reference[2]),
-            output!("reference.theta", "rad", &REFERENCE_INPUTS, "Desired pitch angle theta_d", |m| m.out.reference[3]),
-            output!("error.x", "m", &TRACKING_DEPS, "Tracking error e1 = x - x_d (eq 15)", |m| m.out.error[0]),
-            output!("error.y", "m", &TRACKING_DEPS, "Tracking error y - y_d", |m| m.out.error[1]),
-            output!("error.z", "m", &TRACKING_DEPS, "Tracking error z - z_d (NED)", |m| m.out.error[2]),
-            output!("error.theta", "rad", &TRACKING_DEPS, "Tracking error theta - theta_d", |m| m.out.error[3]),
-            output!("lyapunov", "1", &TRACKING_DEPS, "V2 = (e1'e1 + e2'e2)/2 (eq 19)", |m| m.out.lyapunov),
+            Var::output("tau.X", "Control surge force, body x (eq 21, 28)", Value::real(|m| m.out.tau[0], None)).unit("N").initial(Calculated).depends_on(&CONTROL_DEPS),
+            Var::output("tau.Y", "Control sway force, body y", Value::real(|m| m.out.tau[1], None)).unit("N").initial(Calculated).depends_on(&CONTROL_DEPS),
+            Var::output("tau.Z", "Control heave force, body z", Value::real(|m| m.out.tau[2], None)).unit("N").initial(Calculated).depends_on(&CONTROL_DEPS),
+            Var::output("tau.K", "Control roll moment (roll/yaw PD regulator)", Value::real(|m| m.out.tau[3], None)).unit("N.m").initial(Calculated).depends_on(&STATE_INPUTS),
+            Var::output("tau.M", "Control pitch moment", Value::real(|m| m.out.tau[4], None)).unit("N.m").initial(Calculated).depends_on(&CONTROL_DEPS),
+            Var::output("tau.N", "Control yaw moment (roll/yaw PD regulator)", Value::real(|m| m.out.tau[5], None)).unit("N.m").initial(Calculated).depends_on(&STATE_INPUTS),
+            Var::output("disturbanceEstimate.X", "Observer estimate of the surge disturbance force", Value::real(|m| m.out.disturbance_estimate[0], None)).unit("N").initial(Calculated).depends_on(&ESTIMATE_DEPS),
+            Var::output("disturbanceEstimate.Y", "Observer estimate of the sway disturbance force", Value::real(|m| m.out.disturbance_estimate[1], None)).unit("N").initial(Calculated).depends_on(&ESTIMATE_DEPS),
+            Var::output("disturbanceEstimate.Z", "Observer estimate of the heave disturbance force", Value::real(|m| m.out.disturbance_estimate[2], None)).unit("N").initial(Calculated).depends_on(&ESTIMATE_DEPS),
+            Var::output("disturbanceEstimate.M", "Observer estimate of the pitch disturbance moment", Value::real(|m| m.out.disturbance_estimate[3], None)).unit("N.m").initial(Calculated).depends_on(&ESTIMATE_DEPS),
+            Var::output("reference.x", "Desired north position x_d", Value::real(|m| m.out.reference[0], None)).unit("m").initial(Calculated).depends_on(&REFERENCE_INPUTS),
+            Var::output("reference.y", "Desired east position y_d", Value::real(|m| m.out.reference[1], None)).unit("m").initial(Calculated).depends_on(&REFERENCE_INPUTS),
+            Var::output("reference.z", "Desired down position z_d = -h_d (NED)", Value::real(|m| m.out.reference[2], None)).unit("m").initial(Calculated).depends_on(&REFERENCE_INPUTS),
+            Var::output("reference.theta", "Desired pitch angle theta_d", Value::real(|m| m.out.reference[3], None)).unit("rad").initial(Calculated).depends_on(&REFERENCE_INPUTS),
+            Var::output("error.x", "Tracking error e1 = x - x_d (eq 15)", Value::real(|m| m.out.error[0], None)).unit("m").initial(Calculated).depends_on(&TRACKING_DEPS),
+            Var::output("error.y", "Tracking error y - y_d", Value::real(|m| m.out.error[1], None)).unit("m").initial(Calculated).depends_on(&TRACKING_DEPS),
+            Var::output("error.z", "Tracking error z - z_d (NED)", Value::real(|m| m.out.error[2], None)).unit("m").initial(Calculated).depends_on(&TRACKING_DEPS),
+            Var::output("error.theta", "Tracking error theta - theta_d", Value::real(|m| m.out.error[3], None)).unit("rad").initial(Calculated).depends_on(&TRACKING_DEPS),
+            Var::output("lyapunov", "V2 = (e1'e1 + e2'e2)/2 (eq 19)", Value::real(|m| m.out.lyapunov, None)).unit("1").initial(Calculated).depends_on(&TRACKING_DEPS),
             // --- measured state (docs/design.md §5) ----------------------------------
-            state_input!("eta.x", "m", "Measured north position (NED)", 0),
-            state_input!("eta.y", "m", "Measured east position", 1),
-            state_input!("eta.z", "m", "Measured down position (z > 0 under water)", 2),
-            state_input!("eta.phi", "rad", "Measured roll angle (eq 2)", 3),
-            state_input!("eta.theta", "rad", "Measured pitch angle", 4),
-            state_input!("eta.psi", "rad", "Measured yaw angle", 5),
-            state_input!("nu.u", "m/s", "Measured surge velocity", 6),
-            state_input!("nu.v", "m/s", "Measured sway velocity", 7),
-            state_input!("nu.w", "m/s", "Measured heave velocity", 8),
-            state_input!("nu.p", "rad/s", "Measured roll rate", 9),
-            state_input!("nu.q", "rad/s", "Measured pitch rate", 10),
-            state_input!("nu.r", "rad/s", "Measured yaw rate", 11),
+            Var::input("eta.x", "Measured north position (NED)", Value::real(|m| m.measured[0], Some(|m, v| { m.measured[0] = v; m.state_fresh = true; }))).unit("m"),
+            Var::input("eta.y", "Measured east position", Value::real(|m| m.measured[1], Some(|m, v| { m.measured[1] = v; m.state_fresh = true; }))).unit("m"),
+            Var::input("eta.z", "Measured down position (z > 0 under water)", Value::real(|m| m.measured[2], Some(|m, v| { m.measured[2] = v; m.state_fresh = true; }))).unit("m"),
+            Var::input("eta.phi", "Measured roll angle (eq 2)", Value::real(|m| m.measured[3], Some(|m, v| { m.measured[3] = v; m.state_fresh = true; }))).unit("rad"),
+            Var::input("eta.theta", "Measured pitch angle", Value::real(|m| m.measured[4], Some(|m, v| { m.measured[4] = v; m.state_fresh = true; }))).unit("rad"),
+            Var::input("eta.psi", "Measured yaw angle", Value::real(|m| m.measured[5], Some(|m, v| { m.measured[5] = v; m.state_fresh = true; }))).unit("rad"),
+            Var::input("nu.u", "Measured surge velocity", Value::real(|m| m.measured[6], Some(|m, v| { m.measured[6] = v; m.state_fresh = true; }))).unit("m/s"),
+            Var::input("nu.v", "Measured sway velocity", Value::real(|m| m.measured[7], Some(|m, v| { m.measured[7] = v; m.state_fresh = true; }))).unit("m/s"),
+            Var::input("nu.w", "Measured heave velocity", Value::real(|m| m.measured[8], Some(|m, v| { m.measured[8] = v; m.state_fresh = true; }))).unit("m/s"),
+            Var::input("nu.p", "Measured roll rate", Value::real(|m| m.measured[9], Some(|m, v| { m.measured[9] = v; m.state_fresh = true; }))).unit("rad/s"),
+            Var::input("nu.q", "Measured pitch rate", Value::real(|m| m.measured[10], Some(|m, v| { m.measured[10] = v; m.state_fresh = true; }))).unit("rad/s"),
+            Var::input("nu.r", "Measured yaw rate", Value::real(|m| m.measured[11], Some(|m, v| { m.measured[11] = v; m.state_fresh = true; }))).unit("rad/s"),
             // --- external reference (reference.mode = 1) ------------------
-            input!("referenceInput.x", "m", "External x_d", |m| m.external.x1d[0]),
-            input!("referenceInput.y", "m", "External y_d", |m| m.external.x1d[1]),
-            input!("referenceInput.z", "m", "External z_d (NED)", |m| m.external.x1d[2]),
-            input!("referenceInput.theta", "rad", "External theta_d", |m| m.external.x1d[3]),
-            input!("referenceInput.dx", "m/s", "External dx_d/dt", |m| m.external.dx1d[0]),
-            input!("referenceInput.dy", "m/s", "External dy_d/dt", |m| m.external.dx1d[1]),
-            input!("referenceInput.dz", "m/s", "External dz_d/dt", |m| m.external.dx1d[2]),
-            input!("referenceInput.dtheta", "rad/s", "External dtheta_d/dt", |m| m.external.dx1d[3]),
-            input!("referenceInput.ddx", "m/s2", "External d2x_d/dt2", |m| m.external.ddx1d[0]),
-            input!("referenceInput.ddy", "m/s2", "External d2y_d/dt2", |m| m.external.ddx1d[1]),
-            input!("referenceInput.ddz", "m/s2", "External d2z_d/dt2", |m| m.external.ddx1d[2]),
-            input!("referenceInput.ddtheta", "rad/s2", "External d2theta_d/dt2", |m| m.external.ddx1d[3]),
+            Var::input("referenceInput.x", "External x_d", Value::real(|m| m.external.x1d[0], Some(|m, v| m.external.x1d[0] = v))).unit("m"),
+            Var::input("referenceInput.y", "External y_d", Value::real(|m| m.external.x1d[1], Some(|m, v| m.external.x1d[1] = v))).unit("m"),
+            Var::input("referenceInput.z", "External z_d (NED)", Value::real(|m| m.external.x1d[2], Some(|m, v| m.external.x1d[2] = v))).unit("m"),
+            Var::input("referenceInput.theta", "External theta_d", Value::real(|m| m.external.x1d[3], Some(|m, v| m.external.x1d[3] = v))).unit("rad"),
+            Var::input("referenceInput.dx", "External dx_d/dt", Value::real(|m| m.external.dx1d[0], Some(|m, v| m.external.dx1d[0] = v))).unit("m/s"),
+            Var::input("referenceInput.dy", "External dy_d/dt", Value::real(|m| m.external.dx1d[1], Some(|m, v| m.external.dx1d[1] = v))).unit("m/s"),
+            Var::input("referenceInput.dz", "External dz_d/dt", Value::real(|m| m.external.dx1d[2], Some(|m, v| m.external.dx1d[2] = v))).unit("m/s"),
+            Var::input("referenceInput.dtheta", "External dtheta_d/dt", Value::real(|m| m.external.dx1d[3], Some(|m, v| m.external.dx1d[3] = v))).unit("rad/s"),
+            Var::input("referenceInput.ddx", "External d2x_d/dt2", Value::real(|m| m.external.ddx1d[0], Some(|m, v| m.external.ddx1d[0] = v))).unit("m/s2"),
+            Var::input("referenceInput.ddy", "External d2y_d/dt2", Value::real(|m| m.external.ddx1d[1], Some(|m, v| m.external.ddx1d[1] = v))).unit("m/s2"),
+            Var::input("referenceInput.ddz", "External d2z_d/dt2", Value::real(|m| m.external.ddx1d[2], Some(|m, v| m.external.ddx1d[2] = v))).unit("m/s2"),
+            Var::input("referenceInput.ddtheta", "External d2theta_d/dt2", Value::real(|m| m.external.ddx1d[3], Some(|m, v| m.external.ddx1d[3] = v))).unit("rad/s2"),
             // --- the tau the plant held over the last step ----------------
-            applied_input!("appliedTau.X", "N", "Surge force the plant held over the step that ended here (plant output appliedTau.X); unset: this controller's own last tau.X (Gauss-Seidel)", 0),
-            applied_input!("appliedTau.Y", "N", "Sway force the plant held over the last step", 1),
-            applied_input!("appliedTau.Z", "N", "Heave force the plant held over the last step", 2),
-            applied_input!("appliedTau.K", "N.m", "Roll moment the plant held over the last step (not used by the observer)", 3),
-            applied_input!("appliedTau.M", "N.m", "Pitch moment the plant held over the last step", 4),
-            applied_input!("appliedTau.N", "N.m", "Yaw moment the plant held over the last step (not used by the observer)", 5),
-            // --- enumerations ---------------------------------------------
-            code!("observer.order", 2, "Disturbance observer: 0 off, 1 the paper's first-order NDO (eq 23-27), 2 second-order (d, d-dot) observer", ObserverOrder, |m| m.params.observer.order),
-            code!("observer.level", 1, "What the observer filters: 0 the disturbance acceleration (paper), 1 the generalized force (exact lag while the mass matrix changes)", EstimateLevel, |m| m.params.observer.level),
-            code!("controller.alphaDotMode", 1, "alpha1-dot: 0 analytic (eq 21), 1 second-order command filter with compensated tracking error (eq 28)", AlphaDotMode, |m| m.params.alpha_dot),
-            code!("reference.mode", 1, "Reference: 0 built-in eq 31, 1 the referenceInput.* inputs", ReferenceMode, |m| m.params.reference.mode),
+            Var::input("appliedTau.X", "Surge force the plant held over the step that ended here (plant output appliedTau.X); unset: this controller's own last tau.X (Gauss-Seidel)", Value::real(|m| m.applied[0], Some(|m, v| { m.applied[0] = v; m.applied_set |= 1 << 0; }))).unit("N"),
+            Var::input("appliedTau.Y", "Sway force the plant held over the last step", Value::real(|m| m.applied[1], Some(|m, v| { m.applied[1] = v; m.applied_set |= 1 << 1; }))).unit("N"),
+            Var::input("appliedTau.Z", "Heave force the plant held over the last step", Value::real(|m| m.applied[2], Some(|m, v| { m.applied[2] = v; m.applied_set |= 1 << 2; }))).unit("N"),
+            Var::input("appliedTau.K", "Roll moment the plant held over the last step (not used by the observer)", Value::real(|m| m.applied[3], Some(|m, v| { m.applied[3] = v; m.applied_set |= 1 << 3; }))).unit("N.m"),
+            Var::input("appliedTau.M", "Pitch moment the plant held over the last step", Value::real(|m| m.applied[4], Some(|m, v| { m.applied[4] = v; m.applied_set |= 1 << 4; }))).unit("N.m"),
+            Var::input("appliedTau.N", "Yaw moment the plant held over the last step (not used by the observer)", Value::real(|m| m.applied[5], Some(|m, v| { m.applied[5] = v; m.applied_set |= 1 << 5; }))).unit("N.m"),
+            // --- enumerations (the layer has checked a code against min/max
+            // before the setter sees it) ------------------------------------
+            Var::parameter("observer.order", "Disturbance observer: 0 off, 1 the paper's first-order NDO (eq 23-27), 2 second-order (d, d-dot) observer", Value::integer(|m| m.params.observer.order.code(), Some(|m, v| if let Some(c) = ObserverOrder::from_code(v) { m.params.observer.order = c; }))).integer_bounds(Some(0), Some(2)),
+            Var::parameter("observer.level", "What the observer filters: 0 the disturbance acceleration (paper), 1 the generalized force (exact lag while the mass matrix changes)", Value::integer(|m| m.params.observer.level.code(), Some(|m, v| if let Some(c) = EstimateLevel::from_code(v) { m.params.observer.level = c; }))).integer_bounds(Some(0), Some(1)),
+            Var::parameter("controller.alphaDotMode", "alpha1-dot: 0 analytic (eq 21), 1 second-order command filter with compensated tracking error (eq 28)", Value::integer(|m| m.params.alpha_dot.code(), Some(|m, v| if let Some(c) = AlphaDotMode::from_code(v) { m.params.alpha_dot = c; }))).integer_bounds(Some(0), Some(1)),
+            Var::parameter("reference.mode", "Reference: 0 built-in eq 31, 1 the referenceInput.* inputs", Value::integer(|m| m.params.reference.mode.code(), Some(|m, v| if let Some(c) = ReferenceMode::from_code(v) { m.params.reference.mode = c; }))).integer_bounds(Some(0), Some(1)),
             $(uaav::parameter_variable!(UaavController, [params], "", $own),)*
             $(uaav::parameter_variable!(UaavController, [params.nominal], "nominal.", $shared),)*
         ];

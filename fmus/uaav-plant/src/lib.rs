@@ -6,9 +6,10 @@
 //! getters/setters, modelDescription.xml and documentation/index.html, and
 //! the [`Model`] implementation that steps [`Plant`].
 
+use fmi2_export::Initial::{Calculated, Exact};
 use fmi2_export::{
-    export_fmi2, Causality, Connection, DefaultExperiment, Documentation, Initial, Log, Model,
-    ModelError, ModelInfo, Value, Variability, Variable,
+    export_fmi2, Connection, DefaultExperiment, Documentation, Log, Model, ModelError, ModelInfo,
+    Value, Variable,
 };
 use nalgebra::Vector6;
 use serde::{Deserialize, Serialize};
@@ -247,53 +248,8 @@ pub fn documentation_html() -> String {
 // ---------------------------------------------------------------------------
 // The declaration.
 
-/// A Real input (held over the step).
-macro_rules! input {
-    ($name:literal, $unit:literal, $desc:literal, $i:expr) => {
-        Variable {
-            name: $name,
-            description: $desc,
-            causality: Causality::Input,
-            variability: Variability::Continuous,
-            initial: None,
-            value: Value::Real {
-                unit: Some($unit),
-                display_unit: None,
-                min: None,
-                max: None,
-                get: |m: &UaavPlant| m.tau[$i],
-                set: Some(|m: &mut UaavPlant, v: f64| m.tau[$i] = v),
-            },
-            depends_on: &[],
-        }
-    };
-}
-
-/// A Real output; the plant has no direct feedthrough. `initial` defaults
-/// to calculated.
-macro_rules! output {
-    ($name:literal, $unit:literal, $desc:literal, |$m:ident| $value:expr) => {
-        output!($name, $unit, $desc, Calculated, |$m| $value)
-    };
-    ($name:literal, $unit:literal, $desc:literal, $initial:ident, |$m:ident| $value:expr) => {
-        Variable {
-            name: $name,
-            description: $desc,
-            causality: Causality::Output,
-            variability: Variability::Continuous,
-            initial: Some(Initial::$initial),
-            value: Value::Real {
-                unit: Some($unit),
-                display_unit: None,
-                min: None,
-                max: None,
-                get: |$m: &UaavPlant| $value,
-                set: None,
-            },
-            depends_on: &[],
-        }
-    };
-}
+/// The declaration's constructors, with the model type fixed.
+type Var = Variable<UaavPlant>;
 
 /// Builds [`VARIABLES`]: the interface of docs/design.md §5, then the shared vehicle
 /// parameters ([`uaav::vehicle_parameters!`]) and the plant's own (`$own`).
@@ -302,49 +258,42 @@ macro_rules! declare_variables {
         /// Every variable of UaavPlant, in value-reference order (vr = index + 1).
         pub static VARIABLES: &[Variable<UaavPlant>] = &[
         // --- interface of docs/design.md §5: outputs -------------------------------------
-        output!("eta.x", "m", "North position of the body origin (NED)", |m| m.x[0]),
-        output!("eta.y", "m", "East position of the body origin (NED)", |m| m.x[1]),
-        output!("eta.z", "m", "Down position of the body origin (NED, z > 0 is under water)", |m| m.x[2]),
-        output!("eta.phi", "rad", "Roll angle (rotation order of eq 2: R = Rz(psi) Rx(phi) Ry(theta))", |m| m.x[3]),
-        output!("eta.theta", "rad", "Pitch angle, positive nose up (eq 2)", |m| m.x[4]),
-        output!("eta.psi", "rad", "Yaw angle (eq 2)", |m| m.x[5]),
-        output!("nu.u", "m/s", "Surge velocity, body x", |m| m.x[6]),
-        output!("nu.v", "m/s", "Sway velocity, body y", |m| m.x[7]),
-        output!("nu.w", "m/s", "Heave velocity, body z", |m| m.x[8]),
-        output!("nu.p", "rad/s", "Roll rate", |m| m.x[9]),
-        output!("nu.q", "rad/s", "Pitch rate", |m| m.x[10]),
-        output!("nu.r", "rad/s", "Yaw rate", |m| m.x[11]),
-        output!("height", "m", "Height of the body origin above the calm surface, -eta.z (the paper's z)", |m| -m.x[2]),
-        output!("immersion", "1", "Immersion ratio lambda: submerged volume / total volume (hull and wings)", |m| m.immersion),
-        Variable {
-            name: "phase",
-            description: "Medium phase (paper 5.1): 1 fully submerged, 2 crossing the surface, 3 fully in air",
-            causality: Causality::Output,
-            variability: Variability::Discrete,
-            initial: Some(Initial::Calculated),
-            value: Value::Integer { min: Some(Phase::Submerged as i32), max: Some(Phase::Air as i32), get: |m| m.phase, set: None },
-            depends_on: &[],
-        },
-        output!("disturbance.X", "N", "Applied disturbance, surge force: synthetic (eq 30) + wind (eq 6) + wave load (Froude-Krylov, eq 10, over the wetted surface closed at the waterline)", |m| m.disturbance[0]),
-        output!("disturbance.Y", "N", "Applied disturbance, sway force", |m| m.disturbance[1]),
-        output!("disturbance.Z", "N", "Applied disturbance, heave force", |m| m.disturbance[2]),
-        output!("disturbance.K", "N.m", "Applied disturbance, roll moment about the body origin", |m| m.disturbance[3]),
-        output!("disturbance.M", "N.m", "Applied disturbance, pitch moment about the body origin (eq 11 for waves)", |m| m.disturbance[4]),
-        output!("disturbance.N", "N.m", "Applied disturbance, yaw moment about the body origin", |m| m.disturbance[5]),
-        output!("waveElevation", "m", "Free-surface elevation at the body origin, positive up (eq 8)", |m| m.wave_elevation),
-        output!("appliedTau.X", "N", "Control surge force the plant held over the step that ended here (start value before the first step)", Exact, |m| m.applied[0]),
-        output!("appliedTau.Y", "N", "Control sway force held over the last step", Exact, |m| m.applied[1]),
-        output!("appliedTau.Z", "N", "Control heave force held over the last step", Exact, |m| m.applied[2]),
-        output!("appliedTau.K", "N.m", "Control roll moment held over the last step", Exact, |m| m.applied[3]),
-        output!("appliedTau.M", "N.m", "Control pitch moment held over the last step", Exact, |m| m.applied[4]),
-        output!("appliedTau.N", "N.m", "Control yaw moment held over the last step", Exact, |m| m.applied[5]),
+        Var::output("eta.x", "North position of the body origin (NED)", Value::real(|m| m.x[0], None)).unit("m").initial(Calculated),
+        Var::output("eta.y", "East position of the body origin (NED)", Value::real(|m| m.x[1], None)).unit("m").initial(Calculated),
+        Var::output("eta.z", "Down position of the body origin (NED, z > 0 is under water)", Value::real(|m| m.x[2], None)).unit("m").initial(Calculated),
+        Var::output("eta.phi", "Roll angle (rotation order of eq 2: R = Rz(psi) Rx(phi) Ry(theta))", Value::real(|m| m.x[3], None)).unit("rad").initial(Calculated),
+        Var::output("eta.theta", "Pitch angle, positive nose up (eq 2)", Value::real(|m| m.x[4], None)).unit("rad").initial(Calculated),
+        Var::output("eta.psi", "Yaw angle (eq 2)", Value::real(|m| m.x[5], None)).unit("rad").initial(Calculated),
+        Var::output("nu.u", "Surge velocity, body x", Value::real(|m| m.x[6], None)).unit("m/s").initial(Calculated),
+        Var::output("nu.v", "Sway velocity, body y", Value::real(|m| m.x[7], None)).unit("m/s").initial(Calculated),
+        Var::output("nu.w", "Heave velocity, body z", Value::real(|m| m.x[8], None)).unit("m/s").initial(Calculated),
+        Var::output("nu.p", "Roll rate", Value::real(|m| m.x[9], None)).unit("rad/s").initial(Calculated),
+        Var::output("nu.q", "Pitch rate", Value::real(|m| m.x[10], None)).unit("rad/s").initial(Calculated),
+        Var::output("nu.r", "Yaw rate", Value::real(|m| m.x[11], None)).unit("rad/s").initial(Calculated),
+        Var::output("height", "Height of the body origin above the calm surface, -eta.z (the paper's z)", Value::real(|m| -m.x[2], None)).unit("m").initial(Calculated),
+        Var::output("immersion", "Immersion ratio lambda: submerged volume / total volume (hull and wings)", Value::real(|m| m.immersion, None)).unit("1").initial(Calculated),
+        Var::output("phase", "Medium phase (paper 5.1): 1 fully submerged, 2 crossing the surface, 3 fully in air", Value::integer(|m| m.phase, None))
+            .integer_bounds(Some(Phase::Submerged as i32), Some(Phase::Air as i32)).initial(Calculated),
+        Var::output("disturbance.X", "Applied disturbance, surge force: synthetic (eq 30) + wind (eq 6) + wave load (Froude-Krylov, eq 10, over the wetted surface closed at the waterline)", Value::real(|m| m.disturbance[0], None)).unit("N").initial(Calculated),
+        Var::output("disturbance.Y", "Applied disturbance, sway force", Value::real(|m| m.disturbance[1], None)).unit("N").initial(Calculated),
+        Var::output("disturbance.Z", "Applied disturbance, heave force", Value::real(|m| m.disturbance[2], None)).unit("N").initial(Calculated),
+        Var::output("disturbance.K", "Applied disturbance, roll moment about the body origin", Value::real(|m| m.disturbance[3], None)).unit("N.m").initial(Calculated),
+        Var::output("disturbance.M", "Applied disturbance, pitch moment about the body origin (eq 11 for waves)", Value::real(|m| m.disturbance[4], None)).unit("N.m").initial(Calculated),
+        Var::output("disturbance.N", "Applied disturbance, yaw moment about the body origin", Value::real(|m| m.disturbance[5], None)).unit("N.m").initial(Calculated),
+        Var::output("waveElevation", "Free-surface elevation at the body origin, positive up (eq 8)", Value::real(|m| m.wave_elevation, None)).unit("m").initial(Calculated),
+        Var::output("appliedTau.X", "Control surge force the plant held over the step that ended here (start value before the first step)", Value::real(|m| m.applied[0], None)).unit("N").initial(Exact),
+        Var::output("appliedTau.Y", "Control sway force held over the last step", Value::real(|m| m.applied[1], None)).unit("N").initial(Exact),
+        Var::output("appliedTau.Z", "Control heave force held over the last step", Value::real(|m| m.applied[2], None)).unit("N").initial(Exact),
+        Var::output("appliedTau.K", "Control roll moment held over the last step", Value::real(|m| m.applied[3], None)).unit("N.m").initial(Exact),
+        Var::output("appliedTau.M", "Control pitch moment held over the last step", Value::real(|m| m.applied[4], None)).unit("N.m").initial(Exact),
+        Var::output("appliedTau.N", "Control yaw moment held over the last step", Value::real(|m| m.applied[5], None)).unit("N.m").initial(Exact),
         // --- interface of docs/design.md §5: inputs --------------------------------------
-        input!("tau.X", "N", "Control surge force, body x", 0),
-        input!("tau.Y", "N", "Control sway force, body y", 1),
-        input!("tau.Z", "N", "Control heave force, body z", 2),
-        input!("tau.K", "N.m", "Control roll moment", 3),
-        input!("tau.M", "N.m", "Control pitch moment", 4),
-        input!("tau.N", "N.m", "Control yaw moment", 5),
+        Var::input("tau.X", "Control surge force, body x", Value::real(|m| m.tau[0], Some(|m, v| m.tau[0] = v))).unit("N"),
+        Var::input("tau.Y", "Control sway force, body y", Value::real(|m| m.tau[1], Some(|m, v| m.tau[1] = v))).unit("N"),
+        Var::input("tau.Z", "Control heave force, body z", Value::real(|m| m.tau[2], Some(|m, v| m.tau[2] = v))).unit("N"),
+        Var::input("tau.K", "Control roll moment", Value::real(|m| m.tau[3], Some(|m, v| m.tau[3] = v))).unit("N.m"),
+        Var::input("tau.M", "Control pitch moment", Value::real(|m| m.tau[4], Some(|m, v| m.tau[4] = v))).unit("N.m"),
+        Var::input("tau.N", "Control yaw moment", Value::real(|m| m.tau[5], Some(|m, v| m.tau[5] = v))).unit("N.m"),
             $(uaav::parameter_variable!(UaavPlant, [params], "", $shared),)*
             $(uaav::parameter_variable!(UaavPlant, [params], "", $own),)*
         ];

@@ -70,224 +70,93 @@ pub mod vr {
     pub const ENERGY: u32 = 14;
 }
 
-/// A Real variable without display unit or explicit `initial`.
-#[allow(clippy::too_many_arguments)]
-const fn real(
-    name: &'static str,
-    description: &'static str,
-    causality: Causality,
-    variability: Variability,
-    unit: &'static str,
-    min: Option<f64>,
-    max: Option<f64>,
-    get: fn(&Spring) -> f64,
-    set: Option<fn(&mut Spring, f64)>,
-    depends_on: &'static [&'static str],
-) -> Variable<Spring> {
-    Variable {
-        name,
-        description,
-        causality,
-        variability,
-        initial: None,
-        value: Value::Real {
-            unit: Some(unit),
-            display_unit: None,
-            min,
-            max,
-            get,
-            set,
-        },
-        depends_on,
-    }
-}
-
 use Causality::*;
 use Variability::*;
 
+/// The declaration's constructors, with the model type fixed (so the
+/// accessor closures need no type annotations).
+type Var = Variable<Spring>;
+
 static VARIABLES: [Variable<Spring>; 14] = [
-    real(
+    Var::parameter(
         "mass",
         "Mass",
-        Parameter,
-        Fixed,
-        "kg",
-        Some(1e-6),
-        Some(1e6),
-        |m| m.mass,
-        Some(|m, x| m.mass = x),
-        &[],
-    ),
-    real(
+        Value::real(|m| m.mass, Some(|m, x| m.mass = x)),
+    )
+    .unit("kg")
+    .bounds(Some(1e-6), Some(1e6)),
+    Var::parameter(
         "stiffness",
         "Spring constant",
-        Parameter,
-        Tunable,
-        "N/m",
-        Some(0.0),
-        Some(1e9),
-        |m| m.stiffness,
-        Some(|m, x| m.stiffness = x),
-        &[],
-    ),
-    real(
+        Value::real(|m| m.stiffness, Some(|m, x| m.stiffness = x)),
+    )
+    .variability(Tunable)
+    .unit("N/m")
+    .bounds(Some(0.0), Some(1e9)),
+    Var::parameter(
         "damping",
         "Damping <c> & \"friction\"",
-        Parameter,
-        Tunable,
-        "N.s/m",
-        Some(0.0),
-        Some(1e6),
-        |m| m.damping,
-        Some(|m, x| m.damping = x),
-        &[],
-    ),
-    Variable {
-        name: "x0",
-        description: "Initial position",
-        causality: Parameter,
-        variability: Fixed,
-        initial: None,
-        value: Value::Real {
-            unit: Some("m"),
-            display_unit: Some("mm"),
-            min: None,
-            max: None,
-            get: |m| m.x0,
-            set: Some(|m, x| m.x0 = x),
-        },
-        depends_on: &[],
-    },
-    real(
+        Value::real(|m| m.damping, Some(|m, x| m.damping = x)),
+    )
+    .variability(Tunable)
+    .unit("N.s/m")
+    .bounds(Some(0.0), Some(1e6)),
+    Var::parameter(
+        "x0",
+        "Initial position",
+        Value::real(|m| m.x0, Some(|m, x| m.x0 = x)),
+    )
+    .unit("m")
+    .display_unit("mm"),
+    Var::input(
         "force",
         "External force",
-        Input,
-        Continuous,
-        "N",
-        Some(-1e6),
-        Some(1e6),
-        |m| m.force,
-        Some(|m, x| m.force = x),
-        &[],
+        Value::real(|m| m.force, Some(|m, x| m.force = x)),
+    )
+    .unit("N")
+    .bounds(Some(-1e6), Some(1e6)),
+    Var::output("x", "Position", Value::real(|m| m.x, None)).unit("m"),
+    Var::output("v", "Velocity", Value::real(|m| m.v, None)).unit("m/s"),
+    Var::output("a", "Acceleration", Value::real(|m| m.a, None))
+        .unit("m/s2")
+        .depends_on(&["force"]),
+    Var::parameter(
+        "substeps",
+        "Euler sub-steps per communication step",
+        Value::integer(|m| m.substeps, Some(|m, x| m.substeps = x)),
+    )
+    .integer_bounds(Some(1), Some(1000)),
+    Var::output(
+        "steps",
+        "Communication steps taken",
+        Value::integer(|m| m.steps, None),
     ),
-    real(
-        "x",
-        "Position",
-        Output,
-        Continuous,
-        "m",
-        None,
-        None,
-        |m| m.x,
-        None,
-        &[],
+    Var::input(
+        "hold",
+        "Freeze the motion",
+        Value::boolean(|m| m.hold, Some(|m, x| m.hold = x)),
     ),
-    real(
-        "v",
-        "Velocity",
-        Output,
-        Continuous,
-        "m/s",
-        None,
-        None,
-        |m| m.v,
-        None,
-        &[],
+    Var::parameter(
+        "label",
+        "A name",
+        Value::string(|m| &m.label, Some(|m, x| m.label = x.to_string())),
     ),
-    real(
-        "a",
-        "Acceleration",
-        Output,
+    Var::parameter(
+        "faultMode",
+        "0 none, 1 step error, 2 step panic",
+        Value::integer(|m| m.fault_mode, Some(|m, x| m.fault_mode = x)),
+    )
+    .variability(Tunable)
+    .integer_bounds(Some(0), Some(2)),
+    Var::new(
+        "energy",
+        "Mechanical energy",
+        Local,
         Continuous,
-        "m/s2",
-        None,
-        None,
-        |m| m.a,
-        None,
-        &["force"],
-    ),
-    Variable {
-        name: "substeps",
-        description: "Euler sub-steps per communication step",
-        causality: Parameter,
-        variability: Fixed,
-        initial: None,
-        value: Value::Integer {
-            min: Some(1),
-            max: Some(1000),
-            get: |m| m.substeps,
-            set: Some(|m, x| m.substeps = x),
-        },
-        depends_on: &[],
-    },
-    Variable {
-        name: "steps",
-        description: "Communication steps taken",
-        causality: Output,
-        variability: Discrete,
-        initial: None,
-        value: Value::Integer {
-            min: None,
-            max: None,
-            get: |m| m.steps,
-            set: None,
-        },
-        depends_on: &[],
-    },
-    Variable {
-        name: "hold",
-        description: "Freeze the motion",
-        causality: Input,
-        variability: Discrete,
-        initial: None,
-        value: Value::Boolean {
-            get: |m| m.hold,
-            set: Some(|m, x| m.hold = x),
-        },
-        depends_on: &[],
-    },
-    Variable {
-        name: "label",
-        description: "A name",
-        causality: Parameter,
-        variability: Fixed,
-        initial: None,
-        value: Value::String {
-            get: |m| &m.label,
-            set: Some(|m, x| m.label = x.to_string()),
-        },
-        depends_on: &[],
-    },
-    Variable {
-        name: "faultMode",
-        description: "0 none, 1 step error, 2 step panic",
-        causality: Parameter,
-        variability: Tunable,
-        initial: None,
-        value: Value::Integer {
-            min: Some(0),
-            max: Some(2),
-            get: |m| m.fault_mode,
-            set: Some(|m, x| m.fault_mode = x),
-        },
-        depends_on: &[],
-    },
-    Variable {
-        name: "energy",
-        description: "Mechanical energy",
-        causality: Local,
-        variability: Continuous,
-        initial: Some(Initial::Calculated),
-        value: Value::Real {
-            unit: Some("J"),
-            display_unit: None,
-            min: None,
-            max: None,
-            get: |m| m.energy,
-            set: None,
-        },
-        depends_on: &[],
-    },
+        Value::real(|m| m.energy, None),
+    )
+    .unit("J")
+    .initial(Initial::Calculated),
 ];
 
 static UNITS: [UnitDefinition; 8] = [
