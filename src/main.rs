@@ -37,7 +37,7 @@ enum Command {
     /// Write a new SSP package with other FMUs in place of some components,
     /// after checking each against the package's connections.
     Swap(SwapArgs),
-    /// Reproduce the paper: build the FMUs, run the closed loop with both
+    /// Reproduce the paper: run the closed loop of the built SSP with both
     /// observers, write results, summary.json and the figures.
     Paper(PaperArgs),
 }
@@ -52,9 +52,9 @@ struct PaperArgs {
     /// mass and inertia 20% high).
     #[arg(long, default_value = "default")]
     scenario: uaav::paper::Scenario,
-    /// The SSP package [default: built by fmu-build from this binary's source
-    /// tree when it is there, else target/fmu/UaavClosedLoop.ssp or
-    /// UaavClosedLoop.ssp of the working directory].
+    /// The SSP package [default: UaavClosedLoop.ssp in $UAAV_PACKAGE_DIR,
+    /// else next to this binary, in ../fmu from it, target/fmu or the
+    /// working directory; build it with `cargo run --release -p fmu-build`].
     #[arg(long)]
     ssp: Option<PathBuf>,
     /// Start value COMPONENT.VARIABLE=VALUE for both runs, after the
