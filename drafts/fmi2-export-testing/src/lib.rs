@@ -1,0 +1,156 @@
+//! The test harness of `fmi2-export` FMUs, kept out of the FMU binaries: a
+//! dev-dependency of an FMU crate, never a normal dependency (so no FMU
+//! links libloading, the C logger shim or this code).
+//!
+//! - [`driver`]: a small master that drives one instance through an
+//!   [`Fmi2Functions`] table and records its log messages;
+//! - [`conformance`]: a checker of the FMI 2.0 calling sequence against
+//!   [`fmi2_export::state::TABLE`];
+//! - [`load`]: a built FMU shared library as such a table;
+//! - [`fmu_tests!`]: the standard tests of an FMU crate in a few lines.
+//!
+//! What may not live here: anything an FMU needs at run time (that is
+//! `fmi2-export`).
+#![deny(unsafe_op_in_unsafe_fn)]
+#![warn(missing_docs)]
+
+pub mod conformance;
+pub mod driver;
+mod loader;
+
+pub use fmi2_export::Fmi2Functions;
+pub use loader::{load, LoadError};
+
+/// The shared library `lib<name>.so` that cargo built for the package of
+/// the running test (next to the test executable or one directory up), if
+/// there is one.
+pub fn built_library(name: &str) -> Option<std::path::PathBuf> {
+    let exe = std::env::current_exe().ok()?;
+    let file = format!(
+        "{}{name}{}",
+        std::env::consts::DLL_PREFIX,
+        std::env::consts::DLL_SUFFIX
+    );
+    exe.ancestors()
+        .skip(1)
+        .take(2)
+        .map(|d| d.join(&file))
+        .find(|p| p.exists())
+}
+
+/// The names of the dynamic symbols `library` defines (`nm -D
+/// --defined-only`), or `None` when `nm` is not available.
+pub fn exported_symbols(library: &std::path::Path) -> Option<Vec<String>> {
+    let out = std::process::Command::new("nm")
+        .args(["-D", "--defined-only"])
+        .arg(library)
+        .output()
+        .ok()?;
+    let text = String::from_utf8_lossy(&out.stdout);
+    Some(
+        text.lines()
+            .filter_map(|l| l.split_whitespace().nth(2))
+            .map(str::to_owned)
+            .collect(),
+    )
+}
+
+/// Checks that `library` is an FMU binary of model `M`: it loads, passes
+/// [`conformance::check_call_sequence`] with at least `min_checks` checks,
+/// and exports exactly the fmi2 functions (where `nm` is available).
+pub fn check_built_library<M: fmi2_export::Model>(
+    library: &std::path::Path,
+    step: f64,
+    min_checks: usize,
+) {
+    // SAFETY: the library is the FMU the calling crate builds.
+    let loaded = unsafe { load(library) }.unwrap_or_else(|e| panic!("{e}"));
+    check_conformance::<M>(&loaded, step, min_checks);
+    if let Some(names) = exported_symbols(library) {
+        assert_eq!(names.len(), Fmi2Functions::NAMES.len(), "{names:?}");
+        assert!(names.iter().all(|n| n.starts_with("fmi2")), "{names:?}");
+    }
+}
+
+/// [`conformance::check_call_sequence`] of `M` through `functions`, with
+/// every failure in the panic message and at least `min_checks` checks run.
+pub fn check_conformance<M: fmi2_export::Model>(
+    functions: &Fmi2Functions,
+    step: f64,
+    min_checks: usize,
+) {
+    let passed = conformance::check_call_sequence::<M>(functions, step)
+        .unwrap_or_else(|failures| panic!("{} failures:\n{}", failures.len(), failures.join("\n")));
+    assert!(passed > min_checks, "only {passed} checks ran");
+}
+
+/// The standard tests of an FMU crate, as `#[test]` functions:
+///
+/// - `declaration_is_consistent`: [`fmi2_export::check_declaration`];
+/// - `call_sequence_follows_the_fmi2_state_machine`: the conformance
+///   checker through the linked table (more than `min_checks` checks);
+/// - `built_library_loads_conforms_and_exports_only_fmi2`: the same checks
+///   through the built shared library `lib<library>.so` (skipped when cargo
+///   did not build it), and that it exports exactly the fmi2 functions;
+/// - with `model_description`: `kept_model_description_is_up_to_date`, the
+///   kept XML file (a path relative to the crate) equals
+///   [`fmi2_export::model_description_xml`], else it names `regenerate`.
+///
+/// ```ignore
+/// fmi2_export_testing::fmu_tests! {
+///     model: uaav_plant::UaavPlant,
+///     functions: uaav_plant::FMI2_FUNCTIONS,
+///     library: "uaav_plant",
+///     step: 1e-3,
+///     min_checks: 100,
+///     model_description: "../../modelDescription/UaavPlant.xml",
+///     regenerate: "cargo run --release -p fmu-build",
+/// }
+/// ```
+#[macro_export]
+macro_rules! fmu_tests {
+    (
+        model: $model:ty,
+        functions: $functions:expr,
+        library: $library:literal,
+        step: $step:expr,
+        min_checks: $min:expr
+        $(, model_description: $xml:literal, regenerate: $regenerate:literal)? $(,)?
+    ) => {
+        #[test]
+        fn declaration_is_consistent() {
+            $crate::__fmi2_export::check_declaration::<$model>().expect("declaration");
+        }
+
+        #[test]
+        fn call_sequence_follows_the_fmi2_state_machine() {
+            $crate::check_conformance::<$model>(&$functions, $step, $min);
+        }
+
+        #[test]
+        fn built_library_loads_conforms_and_exports_only_fmi2() {
+            match $crate::built_library($library) {
+                Some(lib) => $crate::check_built_library::<$model>(&lib, $step, $min),
+                None => println!("skipped: lib{} not built", $library),
+            }
+        }
+
+        $(
+            #[test]
+            fn kept_model_description_is_up_to_date() {
+                let path = concat!(env!("CARGO_MANIFEST_DIR"), "/", $xml);
+                let kept = std::fs::read_to_string(path)
+                    .unwrap_or_else(|e| panic!("{}: {e}", $xml));
+                assert!(
+                    kept == $crate::__fmi2_export::model_description_xml::<$model>(),
+                    "{} is stale: run `{}`",
+                    $xml.trim_start_matches("../"),
+                    $regenerate
+                );
+            }
+        )?
+    };
+}
+
+#[doc(hidden)]
+pub use fmi2_export as __fmi2_export;
