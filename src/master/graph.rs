@@ -9,6 +9,10 @@
 //! over the connections is the feedthrough graph; a topological order of it
 //! is the Gauss–Seidel order, and a cycle in it is an algebraic loop, which
 //! a non-iterative master cannot solve.
+//!
+//! Pure: it works on the components' [`ModelDescription`]s and the
+//! connections, and calls no FMU, reads no file and writes no output (the
+//! loop that executes the order is [`super::run`](mod@super::run)).
 
 use std::collections::HashMap;
 
@@ -64,19 +68,9 @@ pub fn resolve(
                 .get(element)
                 .ok_or_else(|| bad(format!("no component {element}")))?;
             let (vi, v) = descriptions[ci]
-                .variable(connector)
-                .ok_or_else(|| bad(format!("{element} has no variable {connector}")))?;
-            if v.causality != want {
-                return Err(bad(format!(
-                    "{element}.{connector} is not an {}",
-                    if want == Causality::Input {
-                        "input"
-                    } else {
-                        "output"
-                    }
-                )));
-            }
-            Ok((
+                .port(element, connector, want)
+                .map_err(|e| bad(e.to_string()))?;
+            Ok::<_, MasterError>((
                 Port {
                     component: ci,
                     variable: vi,
