@@ -79,7 +79,7 @@ pub fn closed_loop_wiring(
 /// platforms of its binaries. fmu-build links the shipped libraries against
 /// glibc 2.17 (cargo-zigbuild, target `x86_64-unknown-linux-gnu.2.17`), so
 /// the newest glibc symbol version they need is at most 2.17 (`objdump -T
-/// target/x86_64-unknown-linux-gnu/release/libuaav_plant.so | grep -o
+/// target/x86_64-unknown-linux-gnu/dist/libuaav_plant.so | grep -o
 /// 'GLIBC_[0-9.]*' | sort -V | tail -1`, the same for the controller);
 /// tests/fmpy/test_documentation.py checks the packed libraries against it.
 pub mod package {

@@ -26,21 +26,19 @@ PY
 }
 
 # fmu-build links the shipped FMU binaries against an old glibc with
-# cargo-zigbuild, which needs zig: cargo-zigbuild pinned here, zig as the
-# ziglang wheel pinned in tests/requirements.txt, in ./.venv (fmu-build
-# points cargo-zigbuild at .venv/bin/python). Installs what is missing or
-# at another version; run from the repository root.
-CARGO_ZIGBUILD_VERSION=0.25.0
+# cargo-zigbuild, which needs zig: both are wheels pinned in
+# tests/requirements.txt (`cargo-zigbuild`, `ziglang`), installed into
+# ./.venv (fmu-build runs .venv/bin/cargo-zigbuild and points it at
+# .venv/bin/python for zig). Installs what is missing or at another
+# version; run from the repository root.
 ensure_zigbuild() {
-  if [ "$(cargo-zigbuild --version 2>/dev/null)" != "cargo-zigbuild $CARGO_ZIGBUILD_VERSION" ]; then
-    echo "== installing cargo-zigbuild $CARGO_ZIGBUILD_VERSION"
-    cargo install --locked --quiet "cargo-zigbuild@$CARGO_ZIGBUILD_VERSION"
-  fi
-  local pin
-  pin=$(grep -i '^ziglang==' tests/requirements.txt)
   [ -x .venv/bin/python ] || python3 -m venv .venv
-  if [ "$(.venv/bin/python -c 'import importlib.metadata as m; print("ziglang==" + m.version("ziglang"))' 2>/dev/null)" != "$pin" ]; then
-    echo "== installing $pin into .venv"
-    .venv/bin/python -m pip install -q --disable-pip-version-check "$pin"
-  fi
+  local pin have
+  for pin in $(grep -iE '^(cargo-zigbuild|ziglang)==' tests/requirements.txt); do
+    have=$(.venv/bin/python -c 'import importlib.metadata as m, sys; n = sys.argv[1]; print(n + "==" + m.version(n))' "${pin%%==*}" 2>/dev/null || true)
+    if [ "$have" != "$pin" ]; then
+      echo "== installing $pin into .venv"
+      .venv/bin/python -m pip install -q --disable-pip-version-check "$pin"
+    fi
+  done
 }

@@ -1,6 +1,6 @@
 //! `cargo run --release -p fmu-build`: builds every FMU of the workspace.
 //!
-//! For each FMU it builds the release cdylib for [`SHIPPED_TARGET`] against
+//! For each FMU it builds the cdylib (profile [`SHIPPED_PROFILE`]) for [`SHIPPED_TARGET`] against
 //! glibc [`SHIPPED_GLIBC`] with cargo-zigbuild (zig as the linker, so the
 //! binary loads on Linux distributions as old as that glibc), writes the generated
 //! `modelDescription.xml` into `modelDescription/<id>.xml` (the copy kept in
@@ -11,10 +11,12 @@
 //! deterministic: sorted entries, fixed timestamps and permissions, so an
 //! unchanged build is byte-identical.
 //!
-//! cargo-zigbuild finds zig as `python3 -m ziglang` or `zig` on `PATH`;
-//! unless `CARGO_ZIGBUILD_PYTHON_PATH` is set, fmu-build points it at the
+//! fmu-build runs the workspace's `.venv/bin/cargo-zigbuild` when there is
+//! one, else `cargo-zigbuild` from `PATH`. cargo-zigbuild finds zig as
+//! `python3 -m ziglang` or `zig` on `PATH`; unless
+//! `CARGO_ZIGBUILD_PYTHON_PATH` is set, fmu-build points it at the
 //! workspace's `.venv/bin/python` when there is one (tests/run and
-//! tools/main install ziglang there).
+//! tools/main install both wheels there).
 
 use std::error::Error;
 use std::fs;
@@ -45,10 +47,14 @@ const SHIPPED_TARGET: &str = "x86_64-unknown-linux-gnu";
 /// one (tests/fmpy/test_documentation.py checks their symbol versions).
 const SHIPPED_GLIBC: &str = "2.17";
 
+/// The Cargo profile of the shipped binaries (Cargo.toml: one codegen unit,
+/// thin LTO).
+const SHIPPED_PROFILE: &str = "dist";
+
 /// How the build tools are installed, for the error when they are missing.
-const ZIGBUILD_HELP: &str = "it needs cargo-zigbuild and zig (the ziglang wheel): \
-    `ensure_zigbuild` of tests/lib.sh installs both at their pinned versions (tests/run and \
-    tools/main run it)";
+const ZIGBUILD_HELP: &str = "it needs cargo-zigbuild and zig (the cargo-zigbuild and \
+    ziglang wheels in .venv): `ensure_zigbuild` of tests/lib.sh installs both at their pinned \
+    versions (tests/run and tools/main run it)";
 
 /// The licence texts at the workspace root that every FMU carries as
 /// `documentation/licenses/<name>` (its documentation page links them).
@@ -115,13 +121,38 @@ fn run() -> Result<(), Box<dyn Error>> {
     // The shipped cdylibs: for SHIPPED_TARGET against glibc SHIPPED_GLIBC.
     let platform = Platform::from_target(SHIPPED_TARGET)
         .ok_or_else(|| format!("{SHIPPED_TARGET} has no FMI 2.0 platform folder"))?;
-    let mut zigbuild = Command::new(&cargo);
+    let venv_bin = workspace.join(".venv").join("bin");
+    let venv_zigbuild = venv_bin.join("cargo-zigbuild");
+    let mut zigbuild = Command::new(if venv_zigbuild.is_file() {
+        venv_zigbuild.into_os_string()
+    } else {
+        "cargo-zigbuild".into()
+    });
+    // Run from the target directory, not the workspace: zig 0.17 reports its
+    // library directory relative to the working directory when it lies
+    // below it (.venv/...), cargo-zigbuild hands that path to bindgen, and
+    // fmi-sys's build script, which runs in its own directory, then finds
+    // no stddef.h. From a directory that does not contain .venv the path is
+    // absolute.
+    fs::create_dir_all(&target)?;
     zigbuild
-        .current_dir(&workspace)
-        .args(["zigbuild", "--release", "--locked", "--lib", "--target"])
+        .current_dir(&target)
+        .env("CARGO", &cargo)
+        .args([
+            "zigbuild",
+            "--profile",
+            SHIPPED_PROFILE,
+            "--locked",
+            "--lib",
+        ])
+        .arg("--manifest-path")
+        .arg(workspace.join("Cargo.toml"))
+        .arg("--target-dir")
+        .arg(&target)
+        .arg("--target")
         .arg(format!("{SHIPPED_TARGET}.{SHIPPED_GLIBC}"))
         .args(&packages);
-    let venv_python = workspace.join(".venv").join("bin").join("python");
+    let venv_python = venv_bin.join("python");
     if std::env::var_os("CARGO_ZIGBUILD_PYTHON_PATH").is_none() && venv_python.is_file() {
         zigbuild.env("CARGO_ZIGBUILD_PYTHON_PATH", &venv_python);
     }
@@ -159,7 +190,7 @@ fn run() -> Result<(), Box<dyn Error>> {
         )?;
         let lib = target
             .join(SHIPPED_TARGET)
-            .join("release")
+            .join(SHIPPED_PROFILE)
             .join(platform.cdylib_file_name(fmu.package));
         let binary = fs::read(&lib).map_err(|e| format!("{}: {e}", lib.display()))?;
         let archive = Fmu {

@@ -92,7 +92,7 @@ def test_invalid_parameter_is_refused(plant_fmu):
 
 def test_fmu_build_is_byte_identical_when_nothing_changed(plant_fmu):
     """Both FMUs and the SSP; each FMU packs the library fmu-build linked
-    against the old glibc (target/x86_64-unknown-linux-gnu/release), not the
+    against the old glibc (target/x86_64-unknown-linux-gnu/dist), not the
     host build the Rust tests use."""
     packages = [FMU_DIR / n for n in ("UaavPlant.fmu", "UaavController.fmu", "UaavClosedLoop.ssp")]
     before = [hashlib.sha256(p.read_bytes()).hexdigest() for p in packages]
@@ -102,5 +102,5 @@ def test_fmu_build_is_byte_identical_when_nothing_changed(plant_fmu):
     for identifier, crate in (("UaavPlant", "uaav_plant"), ("UaavController", "uaav_controller")):
         with zipfile.ZipFile(FMU_DIR / f"{identifier}.fmu") as z:
             packed = z.read(f"binaries/linux64/{identifier}.so")
-        shipped = target_dir() / "x86_64-unknown-linux-gnu" / "release" / f"lib{crate}.so"
+        shipped = target_dir() / "x86_64-unknown-linux-gnu" / "dist" / f"lib{crate}.so"
         assert packed == shipped.read_bytes(), identifier
