@@ -1,12 +1,7 @@
-//! Compiles the variadic logger shim used by `fmi2_export::driver`, and
-//! restricts the exports of the example FMU binary to `fmi2*`.
+//! Restricts the exports of the example FMU binary (`examples/spring_fmu.rs`)
+//! to `fmi2*`.
 fn main() {
-    println!("cargo:rerun-if-changed=csrc/capture_logger.c");
     println!("cargo:rerun-if-changed=build.rs");
-    cc::Build::new()
-        .file("csrc/capture_logger.c")
-        .warnings(true)
-        .compile("fmi2export_capture");
     let out = std::path::PathBuf::from(std::env::var_os("OUT_DIR").expect("OUT_DIR"));
     if std::env::var("CARGO_CFG_TARGET_OS").as_deref() == Ok("linux") {
         let map = out.join("fmi2-exports.map");

@@ -187,3 +187,30 @@ def test_platform_statement_matches_the_packed_binary(identifier):
         "fmu-build links against another glibc: update PLATFORMS_HTML in src/interface.rs"
     assert max(glibc_versions(identifier)) <= tuple(int(p) for p in stated.group(1).split(".")), \
         "the binary needs a newer glibc than its page states"
+
+
+def packed_binary(identifier: str) -> bytes:
+    with zipfile.ZipFile(fmu_path(identifier)) as z:
+        return z.read(f"binaries/linux64/{identifier}.so")
+
+
+def test_fmu_crates_do_not_depend_on_the_test_harness():
+    """The harness (driver, calling-sequence checker, loader, C logger shim,
+    fuzzers) is a dev-dependency of the FMU crates, never a normal or build
+    one."""
+    out = subprocess.run(
+        ["cargo", "tree", "--locked", "-e", "normal,build", "--prefix", "none",
+         "-p", "uaav-plant", "-p", "uaav-controller"],
+        cwd=ROOT, capture_output=True, text=True, check=True).stdout
+    crates = {line.split()[0] for line in out.splitlines() if line.strip()}
+    assert "fmi2-export" in crates, crates
+    assert not crates & {"fmi2-export-testing", "proptest"}, sorted(crates)
+
+
+@pytest.mark.parametrize("identifier", FMUS)
+def test_the_packed_binary_carries_no_test_harness_code(identifier):
+    so = packed_binary(identifier)
+    # Panic locations name the source files linked in: the layer's are there.
+    assert b"crates/fmi2-export/src/" in so
+    for needle in (b"crates/fmi2-export-testing/", b"rfmi_capture_logger", b"proptest"):
+        assert needle not in so, needle

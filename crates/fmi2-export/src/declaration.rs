@@ -137,6 +137,15 @@ pub fn is_structured_name(name: &str) -> bool {
         })
 }
 
+/// What is wrong with a model's declaration ([`check_declaration`]): every
+/// problem found, each a sentence naming the variable, unit or attribute.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("the model declaration is invalid: {}", .problems.join("; "))]
+pub struct DeclarationError {
+    /// The problems, in declaration order.
+    pub problems: Vec<String>,
+}
+
 /// Checks the declaration of `M` against FMI 2.0 and this layer's rules and
 /// returns every problem found: names (unique, structured, not `time`),
 /// legal causality/variability/initial, non-Real variables not continuous,
@@ -146,7 +155,7 @@ pub fn is_structured_name(name: &str) -> bool {
 /// log categories unique, the version an `xs:normalizedString` (no tab or
 /// line break). fmi2Instantiate refuses a model whose check
 /// fails; the packaging tool should run it first.
-pub fn check_declaration<M: Model>() -> Result<(), Vec<String>> {
+pub fn check_declaration<M: Model>() -> Result<(), DeclarationError> {
     let info = M::info();
     let model = M::default();
     let mut problems = Vec::new();
@@ -303,7 +312,7 @@ pub fn check_declaration<M: Model>() -> Result<(), Vec<String>> {
     if problems.is_empty() {
         Ok(())
     } else {
-        Err(problems)
+        Err(DeclarationError { problems })
     }
 }
 

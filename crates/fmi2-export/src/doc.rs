@@ -82,11 +82,21 @@ pub fn documentation_html<M: Model>(model_html: &str) -> String {
     })
 }
 
+/// What is wrong with the connections given for a model
+/// ([`check_connections`]): every problem found, each naming the connection
+/// and the variable.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("the connections do not fit the model: {}", .problems.join("; "))]
+pub struct ConnectionError {
+    /// The problems, in connection order.
+    pub problems: Vec<String>,
+}
+
 /// Checks `connections` against the declaration of `M`: every connection
 /// that ends at `M` names one of its inputs, every one that starts at `M`
 /// one of its outputs, and no input is fed twice. Returns every problem
 /// found.
-pub fn check_connections<M: Model>(connections: &[Connection<'_>]) -> Result<(), Vec<String>> {
+pub fn check_connections<M: Model>(connections: &[Connection<'_>]) -> Result<(), ConnectionError> {
     let info = M::info();
     let id = info.model_identifier;
     let causality = |name: &str| {
@@ -119,7 +129,7 @@ pub fn check_connections<M: Model>(connections: &[Connection<'_>]) -> Result<(),
     if problems.is_empty() {
         Ok(())
     } else {
-        Err(problems)
+        Err(ConnectionError { problems })
     }
 }
 

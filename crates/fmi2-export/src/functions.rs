@@ -1,8 +1,11 @@
 //! [`Fmi2Functions`]: the table of an FMU's fmi2 entry points, either of
 //! the FMU linked into this process (written by
-//! [`export_fmi2!`](crate::export_fmi2)) or loaded from a shared library.
+//! [`export_fmi2!`](crate::export_fmi2)) or resolved from symbol addresses
+//! ([`Fmi2Functions::from_symbols`]; `fmi2_export_testing::load` does it
+//! for a shared library, so that no FMU links a dynamic loader).
 
-use std::path::Path;
+use std::any::Any;
+use std::ffi::c_void;
 use std::sync::Arc;
 
 use fmi_sys::fmi2::*;
@@ -20,34 +23,31 @@ macro_rules! table {
                 #[doc = concat!("`", $name, "`.")]
                 pub $field: $ty,
             )*
-            /// Keeps a loaded library mapped while the table lives (`None`
-            /// for the table of the FMU linked into this process).
-            pub library: Option<Arc<libloading::Library>>,
+            /// Keeps whatever holds the code (a loaded library) alive while
+            /// the table lives (`None` for the FMU linked into this process).
+            pub library: Option<Arc<dyn Any + Send + Sync>>,
         }
 
         impl Fmi2Functions {
-            /// Loads a built FMU shared library and resolves every function.
+            /// The table of the functions whose addresses `resolve` returns
+            /// by C name (an error stops at the first unresolved one), with
+            /// `owner` kept alive by the table.
             ///
             /// # Safety
-            /// Loading runs the library's initialisers; `path` must be an FMI
-            /// 2.0 Co-Simulation binary whose symbols have the standard's
-            /// signatures.
-            pub unsafe fn load(path: impl AsRef<Path>) -> Result<Self, String> {
-                let path = path.as_ref();
-                // SAFETY: the caller vouches for the library (see above).
-                let library = unsafe { libloading::Library::new(path) }
-                    .map_err(|e| format!("cannot load {}: {e}", path.display()))?;
+            /// Each address is that of the function of that name with the
+            /// FMI 2.0 signature (or null), valid while `owner` lives.
+            pub unsafe fn from_symbols<E>(
+                mut resolve: impl FnMut(&'static str) -> Result<*const c_void, E>,
+                owner: Arc<dyn Any + Send + Sync>,
+            ) -> Result<Self, E> {
                 $(
-                    // SAFETY: the symbol has the FMI signature `$ty` per the
-                    // caller's contract; the pointer stays valid while
-                    // `library` (kept in the table) is loaded.
-                    let $field: $ty = Some(unsafe {
-                        *library
-                            .get(concat!($name, "\0").as_bytes())
-                            .map_err(|e| format!("{}: missing {}: {e}", path.display(), $name))?
-                    });
+                    let address = resolve($name)?;
+                    // SAFETY: a null or valid address of a function with the
+                    // signature `$ty` per the contract; `Option` of a function
+                    // pointer has the layout of a nullable pointer.
+                    let $field = unsafe { std::mem::transmute::<*const c_void, $ty>(address) };
                 )*
-                Ok(Self { $($field,)* library: Some(Arc::new(library)) })
+                Ok(Self { $($field,)* library: Some(owner) })
             }
 
             /// The C names of all functions, in table order.

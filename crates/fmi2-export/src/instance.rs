@@ -142,11 +142,8 @@ impl<M: Model> Instance<M> {
                 setup.guid
             ));
         }
-        if let Err(problems) = declaration::check_declaration::<M>() {
-            return refuse(format!(
-                "the model declaration is invalid: {}",
-                problems.join("; ")
-            ));
+        if let Err(e) = declaration::check_declaration::<M>() {
+            return refuse(e.to_string());
         }
         log.event(format_args!(
             "fmi2Instantiate: instance `{}` created",
@@ -708,7 +705,7 @@ impl<M: Model> Instance<M> {
     pub(crate) fn serialize(&self, h: fmi2FMUstate) -> Result<Vec<u8>, String> {
         let s = &self.states[self.slot(h)?];
         check_snapshot(s).map_err(|e| format!("the FMU state cannot be serialized: {e}"))?;
-        snapshot::serialize(s, M::info().model_identifier, &self.guid)
+        snapshot::serialize(s, M::info().model_identifier, &self.guid).map_err(|e| e.to_string())
     }
 
     /// fmi2DeSerializeFMUstate: checks and decodes a blob, holds what it
@@ -720,7 +717,8 @@ impl<M: Model> Instance<M> {
         blob: &[u8],
         previous: fmi2FMUstate,
     ) -> Result<fmi2FMUstate, String> {
-        let mut s = snapshot::deserialize::<M>(blob, M::info().model_identifier, &self.guid)?;
+        let mut s = snapshot::deserialize::<M>(blob, M::info().model_identifier, &self.guid)
+            .map_err(|e| e.to_string())?;
         let refuse = |e: String| format!("the serialized state is refused: {e}");
         check_snapshot(&s).map_err(refuse)?;
         s.model

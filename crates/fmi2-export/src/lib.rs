@@ -15,7 +15,6 @@
 //!   ([`guid`]) and documentation/index.html ([`documentation_html`];
 //!   [`documentation_page`] adds the licence texts, project, platforms and
 //!   the connections of the system the model is made for);
-//! - a conformance checker that drives any FMU's C ABI ([`conformance`]);
 //! - a build-script helper that exports only the `fmi2*` symbols ([`build`]).
 //!
 //! Behaviour worth knowing (see the modules for the details):
@@ -40,10 +39,8 @@
 
 pub mod abi;
 pub mod build;
-pub mod conformance;
 pub mod declaration;
 pub mod doc;
-pub mod driver;
 pub mod functions;
 pub mod instance;
 pub mod logging;
@@ -52,9 +49,10 @@ pub mod snapshot;
 pub mod state;
 pub mod xml;
 
-pub use declaration::{check_declaration, guid, value_reference};
+pub use declaration::{check_declaration, guid, value_reference, DeclarationError};
 pub use doc::{
-    check_connections, documentation_html, documentation_page, Connection, Documentation,
+    check_connections, documentation_html, documentation_page, Connection, ConnectionError,
+    Documentation,
 };
 pub use fmi_sys::fmi2;
 pub use functions::Fmi2Functions;
@@ -62,7 +60,13 @@ pub use model::{
     Causality, DefaultExperiment, Initial, Log, Model, ModelError, ModelInfo, UnitDefinition,
     Value, Variability, Variable,
 };
+pub use snapshot::SnapshotError;
 pub use xml::model_description_xml;
+
+/// The example of README.md, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeExample;
 
 /// Writes the FMI 2.0 Co-Simulation C API of a model.
 ///

@@ -69,15 +69,97 @@ fn header(identifier: &str, guid: &str, layout: u64, payload_len: usize) -> Vec<
     h
 }
 
+/// Why a blob was not written, not read, or a state's shape not traced.
+/// Each message names the reason as the master's log shows it.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum SnapshotError {
+    /// bincode could not encode the model.
+    #[error("cannot serialize the model: {0}")]
+    Encode(String),
+    /// The blob ends inside one of its parts.
+    #[error("truncated blob: {len} bytes end inside the {part}")]
+    Truncated {
+        /// The blob's length.
+        len: usize,
+        /// The part it ends in (e.g. `payload`).
+        part: &'static str,
+    },
+    /// A text of the header is not UTF-8.
+    #[error("the {0} is not UTF-8")]
+    NotUtf8(&'static str),
+    /// The blob does not start with [`MAGIC`].
+    #[error("not a serialized FMU state of fmi2-export (wrong magic)")]
+    WrongMagic,
+    /// Another [`FORMAT_VERSION`].
+    #[error("format version {0} is not supported (expected {FORMAT_VERSION})")]
+    Version(u32),
+    /// The payload length does not fit this machine's address space.
+    #[error("payload length overflows")]
+    PayloadOverflow,
+    /// Bytes after the CRC, or fewer than the header says.
+    #[error("length mismatch: {given} bytes given, the blob has {expected}")]
+    Length {
+        /// The length passed.
+        given: usize,
+        /// The length the header implies.
+        expected: usize,
+    },
+    /// The CRC does not match the bytes.
+    #[error("CRC mismatch (stored {stored:08x}, computed {computed:08x}): the blob is corrupted")]
+    Crc {
+        /// The CRC in the blob.
+        stored: u32,
+        /// The CRC of its bytes.
+        computed: u32,
+    },
+    /// A state of another model.
+    #[error("the state belongs to model `{found}`, not `{expected}`")]
+    Model {
+        /// The blob's model identifier.
+        found: String,
+        /// This FMU's.
+        expected: String,
+    },
+    /// A state of another version of the model.
+    #[error("the state has GUID {found}, this FMU has {expected} (another version of the model)")]
+    Guid {
+        /// The blob's GUID.
+        found: String,
+        /// This FMU's.
+        expected: String,
+    },
+    /// A state saved by a build whose model state has another shape.
+    #[error(
+        "the state's layout {found:016x} is not this build's {expected:016x} \
+         (saved by a build whose model state differs)"
+    )]
+    Layout {
+        /// The blob's layout identity.
+        found: u64,
+        /// This build's.
+        expected: u64,
+    },
+    /// The payload does not decode as the model's state.
+    #[error("cannot decode the state: {0}")]
+    Decode(String),
+    /// serde-reflection could not trace the model's state (a serde shape it
+    /// does not support).
+    #[error("cannot trace the state's shape: {0}")]
+    Shape(String),
+    /// The traced shape could not be encoded for hashing.
+    #[error("cannot encode the state's shape: {0}")]
+    ShapeEncode(String),
+}
+
 /// Serializes `snapshot` of the model `identifier`/`guid` into a blob.
 pub(crate) fn serialize<M: Model>(
     snapshot: &Snapshot<M>,
     identifier: &str,
     guid: &str,
-) -> Result<Vec<u8>, String> {
+) -> Result<Vec<u8>, SnapshotError> {
     let payload = options()
         .serialize(snapshot)
-        .map_err(|e| format!("cannot serialize the model: {e}"))?;
+        .map_err(|e| SnapshotError::Encode(e.to_string()))?;
     let mut blob = header(identifier, guid, layout_identity::<M>()?, payload.len());
     blob.extend_from_slice(&payload);
     let crc = crc32fast::hash(&blob);
@@ -92,36 +174,34 @@ struct Reader<'a> {
 }
 
 impl<'a> Reader<'a> {
-    fn take(&mut self, n: usize, what: &str) -> Result<&'a [u8], String> {
+    fn take(&mut self, n: usize, part: &'static str) -> Result<&'a [u8], SnapshotError> {
         let end = self.at.checked_add(n).filter(|&e| e <= self.bytes.len());
-        let end = end.ok_or_else(|| {
-            format!(
-                "truncated blob: {} bytes end inside the {what}",
-                self.bytes.len()
-            )
+        let end = end.ok_or(SnapshotError::Truncated {
+            len: self.bytes.len(),
+            part,
         })?;
         let s = &self.bytes[self.at..end];
         self.at = end;
         Ok(s)
     }
-    fn u16(&mut self, what: &str) -> Result<u16, String> {
+    fn u16(&mut self, what: &'static str) -> Result<u16, SnapshotError> {
         Ok(u16::from_le_bytes(
             self.take(2, what)?.try_into().expect("2 bytes"),
         ))
     }
-    fn u32(&mut self, what: &str) -> Result<u32, String> {
+    fn u32(&mut self, what: &'static str) -> Result<u32, SnapshotError> {
         Ok(u32::from_le_bytes(
             self.take(4, what)?.try_into().expect("4 bytes"),
         ))
     }
-    fn u64(&mut self, what: &str) -> Result<u64, String> {
+    fn u64(&mut self, what: &'static str) -> Result<u64, SnapshotError> {
         Ok(u64::from_le_bytes(
             self.take(8, what)?.try_into().expect("8 bytes"),
         ))
     }
-    fn text(&mut self, what: &str) -> Result<&'a str, String> {
+    fn text(&mut self, what: &'static str) -> Result<&'a str, SnapshotError> {
         let n = self.u16(what)? as usize;
-        std::str::from_utf8(self.take(n, what)?).map_err(|_| format!("the {what} is not UTF-8"))
+        std::str::from_utf8(self.take(n, what)?).map_err(|_| SnapshotError::NotUtf8(what))
     }
 }
 
@@ -131,61 +211,60 @@ pub(crate) fn deserialize<M: Model>(
     blob: &[u8],
     identifier: &str,
     guid: &str,
-) -> Result<Snapshot<M>, String> {
+) -> Result<Snapshot<M>, SnapshotError> {
     let mut r = Reader { bytes: blob, at: 0 };
     if r.take(MAGIC.len(), "magic")? != MAGIC {
-        return Err("not a serialized FMU state of fmi2-export (wrong magic)".into());
+        return Err(SnapshotError::WrongMagic);
     }
     let version = r.u32("format version")?;
     if version != FORMAT_VERSION {
-        return Err(format!(
-            "format version {version} is not supported (expected {FORMAT_VERSION})"
-        ));
+        return Err(SnapshotError::Version(version));
     }
     let blob_identifier = r.text("model identifier")?;
     let blob_guid = r.text("GUID")?;
     let blob_layout = r.u64("layout identity")?;
     let payload_len = r.u64("payload length")?;
-    let payload_len =
-        usize::try_from(payload_len).map_err(|_| "payload length overflows".to_string())?;
+    let payload_len = usize::try_from(payload_len).map_err(|_| SnapshotError::PayloadOverflow)?;
     let payload = r.take(payload_len, "payload")?;
     let body_len = r.at;
     let crc = r.u32("CRC")?;
     if r.at != blob.len() {
-        return Err(format!(
-            "length mismatch: {} bytes given, the blob has {}",
-            blob.len(),
-            r.at
-        ));
+        return Err(SnapshotError::Length {
+            given: blob.len(),
+            expected: r.at,
+        });
     }
     let actual = crc32fast::hash(&blob[..body_len]);
     if crc != actual {
-        return Err(format!(
-            "CRC mismatch (stored {crc:08x}, computed {actual:08x}): the blob is corrupted"
-        ));
+        return Err(SnapshotError::Crc {
+            stored: crc,
+            computed: actual,
+        });
     }
     if blob_identifier != identifier {
-        return Err(format!(
-            "the state belongs to model `{blob_identifier}`, not `{identifier}`"
-        ));
+        return Err(SnapshotError::Model {
+            found: blob_identifier.to_owned(),
+            expected: identifier.to_owned(),
+        });
     }
     if blob_guid != guid {
-        return Err(format!(
-            "the state has GUID {blob_guid}, this FMU has {guid} (another version of the model)"
-        ));
+        return Err(SnapshotError::Guid {
+            found: blob_guid.to_owned(),
+            expected: guid.to_owned(),
+        });
     }
     let layout = layout_identity::<M>()?;
     if blob_layout != layout {
-        return Err(format!(
-            "the state's layout {blob_layout:016x} is not this build's {layout:016x} \
-             (saved by a build whose model state differs)"
-        ));
+        return Err(SnapshotError::Layout {
+            found: blob_layout,
+            expected: layout,
+        });
     }
     options()
         .with_limit(payload_len as u64)
         .reject_trailing_bytes()
         .deserialize(payload)
-        .map_err(|e| format!("cannot decode the state: {e}"))
+        .map_err(|e| SnapshotError::Decode(e.to_string()))
 }
 
 /// The layout identity of `M`'s serialized state: a 64-bit FNV-1a hash of
@@ -194,7 +273,7 @@ pub(crate) fn deserialize<M: Model>(
 /// serde-reflection and cached) and [`Model::STATE_REVISION`]. Two builds
 /// agree on it exactly when they read each other's payload the same way
 /// (up to a change of meaning that the revision must mark).
-pub fn layout_identity<M: Model>() -> Result<u64, String> {
+pub fn layout_identity<M: Model>() -> Result<u64, SnapshotError> {
     use std::any::TypeId;
     use std::sync::Mutex;
     // A few slots, no heap: an FMU library holds one or two models, and a
@@ -214,7 +293,7 @@ pub fn layout_identity<M: Model>() -> Result<u64, String> {
     let registry = trace_shape::<Snapshot<M>>()?;
     let bytes = options()
         .serialize(&registry)
-        .map_err(|e| format!("cannot encode the state's shape: {e}"))?;
+        .map_err(|e| SnapshotError::ShapeEncode(e.to_string()))?;
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     for b in bytes.iter().chain(&M::STATE_REVISION.to_le_bytes()) {
         h = (h ^ u64::from(*b)).wrapping_mul(0x0000_0100_0000_01b3);
@@ -230,7 +309,7 @@ pub fn layout_identity<M: Model>() -> Result<u64, String> {
 /// depth are traced until every variant is known: each pass over `T` reaches
 /// one more variant of each enum still marked incomplete, whose names the
 /// previous attempt's error listed.
-fn trace_shape<T: DeserializeOwned>() -> Result<serde_reflection::Registry, String> {
+fn trace_shape<T: DeserializeOwned>() -> Result<serde_reflection::Registry, SnapshotError> {
     use serde_reflection::{Error, Samples, Tracer, TracerConfig};
     const ATTEMPTS: usize = 8;
     const PASSES: usize = 1024;
@@ -241,7 +320,7 @@ fn trace_shape<T: DeserializeOwned>() -> Result<serde_reflection::Registry, Stri
         for _ in 0..PASSES {
             tracer
                 .trace_type_once::<T>(&samples)
-                .map_err(|e| format!("cannot trace the state's shape: {e}"))?;
+                .map_err(|e| SnapshotError::Shape(e.to_string()))?;
             let mut incomplete = false;
             for name in &enums {
                 incomplete |= tracer.check_incomplete_enum(name).is_some();
@@ -253,13 +332,13 @@ fn trace_shape<T: DeserializeOwned>() -> Result<serde_reflection::Registry, Stri
         match tracer.registry() {
             Ok(registry) => return Ok(registry),
             Err(Error::MissingVariants(missing)) => enums.extend(missing),
-            Err(e) => return Err(format!("cannot trace the state's shape: {e}")),
+            Err(e) => return Err(SnapshotError::Shape(e.to_string())),
         }
     }
-    Err(format!(
-        "cannot trace the state's shape: enums {} stay incomplete",
+    Err(SnapshotError::Shape(format!(
+        "enums {} stay incomplete",
         enums.join(", ")
-    ))
+    )))
 }
 
 /// The path of the first NaN or infinite number in `value`'s serde form

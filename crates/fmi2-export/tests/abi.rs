@@ -4,9 +4,11 @@
 mod common;
 
 use common::{vr, Spring};
-use fmi2_export::driver::{FmuState, LogRecord, Slave};
 use fmi2_export::fmi2::*;
-use fmi2_export::{conformance, guid, Fmi2Functions};
+use fmi2_export::{guid, Fmi2Functions};
+use fmi2_export_testing::blob::crc32;
+use fmi2_export_testing::conformance;
+use fmi2_export_testing::driver::{FmuState, LogRecord, Slave};
 
 fmi2_export::export_fmi2!(Spring);
 
@@ -245,22 +247,6 @@ fn corrupted_truncated_and_foreign_blobs_are_refused() {
     let junk = unsafe { FmuState::from_raw(junk.as_mut_ptr().cast()) };
     assert_eq!(b.set_fmu_state(&junk), ERR);
     assert!(last_error(&b).contains("not a live state of this instance"));
-}
-
-/// CRC-32 (IEEE), bitwise, so the test does not share the crate's code.
-fn crc32(bytes: &[u8]) -> u32 {
-    let mut c = !0u32;
-    for &b in bytes {
-        c ^= u32::from(b);
-        for _ in 0..8 {
-            c = if c & 1 != 0 {
-                (c >> 1) ^ 0xEDB8_8320
-            } else {
-                c >> 1
-            };
-        }
-    }
-    !c
 }
 
 #[test]
@@ -538,23 +524,14 @@ fn loaded_shared_library_passes_the_checks() {
         return;
     };
     // SAFETY: the library is this crate's example FMU.
-    let loaded = unsafe { Fmi2Functions::load(&lib) }.expect("load");
+    let loaded = unsafe { fmi2_export_testing::load(&lib) }.expect("load");
     conformance::check_call_sequence::<Spring>(&loaded, H).expect("conformance of the .so");
     let mut s = Slave::new(&loaded, "so", &guid::<Spring>(), false).expect("instantiate");
     assert_eq!(s.initialize(0.0, None), OK);
     let from_so = run(&mut s, 0.0, 100);
     assert_eq!(from_so, run(&mut running(), 0.0, 100));
     // Only fmi2* symbols are exported.
-    if let Ok(out) = std::process::Command::new("nm")
-        .args(["-D", "--defined-only"])
-        .arg(&lib)
-        .output()
-    {
-        let text = String::from_utf8_lossy(&out.stdout);
-        let names: Vec<&str> = text
-            .lines()
-            .filter_map(|l| l.split_whitespace().nth(2))
-            .collect();
+    if let Some(names) = fmi2_export_testing::exported_symbols(&lib) {
         assert_eq!(names.len(), Fmi2Functions::NAMES.len(), "{names:?}");
         assert!(names.iter().all(|n| n.starts_with("fmi2")), "{names:?}");
     }

@@ -5,8 +5,8 @@
 mod common;
 
 use common::{vr, Spring};
-use fmi2_export::driver::Slave;
 use fmi2_export::fmi2::fmi2Status_fmi2OK as OK;
+use fmi2_export_testing::driver::Slave;
 
 fmi2_export::export_fmi2!(Spring);
 

@@ -164,7 +164,9 @@ fn connections_that_do_not_fit_the_declaration_are_refused() {
         SYSTEM[0],
         SYSTEM[0],
     ];
-    let problems = check_connections::<Spring>(&wrong).expect_err("refused");
+    let problems = check_connections::<Spring>(&wrong)
+        .expect_err("refused")
+        .problems;
     assert_eq!(problems.len(), 4, "{problems:#?}");
     assert!(problems[0].contains("`x` is not an input"), "{problems:#?}");
     assert!(

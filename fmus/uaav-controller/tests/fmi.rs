@@ -1,8 +1,9 @@
 //! UaavController through its own C ABI: the FMI contract of docs/design.md §4 and §5
 //! (direct feedthrough, sampling, state, validation).
 
-use fmi2_export::driver::{FmuState, Slave};
 use fmi2_export::fmi2::{fmi2Status_fmi2Error as ERROR, fmi2Status_fmi2OK as OK};
+use fmi2_export_testing::driver::{FmuState, Slave};
+use fmi2_export_testing::Fmu;
 use nalgebra::Vector6;
 use uaav::control::{Controller, ControllerParams, Reference, ReferenceSample, Sample};
 use uaav::interface::{APPLIED_TAU, STATE, TAU};
@@ -11,29 +12,11 @@ use uaav::physics::PlantParams;
 use uaav_controller::{UaavController, FMI2_FUNCTIONS};
 
 const H: f64 = 1e-3;
-
-fn vr(name: &str) -> u32 {
-    fmi2_export::value_reference::<UaavController>(name)
-        .unwrap_or_else(|| panic!("no variable {name}"))
-}
-
-fn vrs(names: &[&str]) -> Vec<u32> {
-    names.iter().map(|n| vr(n)).collect()
-}
-
-fn guid() -> String {
-    fmi2_export::guid::<UaavController>()
-}
-
-fn started(name: &str) -> Slave<'static> {
-    let mut s = Slave::new(&FMI2_FUNCTIONS, name, &guid(), false).expect("instantiate");
-    assert_eq!(s.initialize(0.0, None), OK);
-    s
-}
+const FMU: Fmu<UaavController> = Fmu::new(&FMI2_FUNCTIONS);
 
 fn tau(s: &mut Slave<'_>) -> [f64; 6] {
     let mut out = [0.0; 6];
-    assert_eq!(s.get_real(&vrs(&TAU), &mut out), OK);
+    assert_eq!(s.get_real(&FMU.vrs(&TAU), &mut out), OK);
     out
 }
 
@@ -46,22 +29,14 @@ fn measured(k: usize) -> State {
     x
 }
 
-#[test]
-fn declaration_is_consistent() {
-    fmi2_export::check_declaration::<UaavController>().expect("declaration");
-}
-
-#[test]
-fn kept_model_description_is_up_to_date() {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../modelDescription/UaavController.xml"
-    );
-    let kept = std::fs::read_to_string(path).expect("modelDescription/UaavController.xml exists");
-    assert!(
-        kept == uaav_controller::model_description_xml(),
-        "modelDescription/UaavController.xml is stale: run `cargo run --release -p fmu-build`"
-    );
+fmi2_export_testing::fmu_tests! {
+    model: UaavController,
+    functions: FMI2_FUNCTIONS,
+    library: "uaav_controller",
+    step: H,
+    min_checks: 100,
+    model_description: "../../modelDescription/UaavController.xml",
+    regenerate: "cargo run --release -p fmu-build",
 }
 
 #[path = "../../shared/metadata_tests.rs"]
@@ -87,23 +62,13 @@ fn documentation_lists_the_closed_loop_connections() {
     );
 }
 
-#[test]
-fn call_sequence_follows_the_fmi2_state_machine() {
-    let passed =
-        fmi2_export::conformance::check_call_sequence::<UaavController>(&FMI2_FUNCTIONS, H)
-            .unwrap_or_else(|failures| {
-                panic!("{} failures:\n{}", failures.len(), failures.join("\n"))
-            });
-    assert!(passed > 100, "only {passed} checks ran");
-}
-
 /// After the master sets the state and applied-τ inputs, tau.* is the
 /// library's control for exactly those inputs (no delay); fmi2DoStep
 /// commits that sample, and the outputs read next, before any input is
 /// set, are the library's outputs at t + h for the inputs held.
 #[test]
 fn tau_is_the_control_for_the_inputs_just_set_and_moves_on_after_a_step() {
-    let mut s = started("feedthrough");
+    let mut s = FMU.started("feedthrough");
     let mut lib = Controller::new(ControllerParams::default()).expect("controller");
     let ext = ReferenceSample::default();
     // The FMU's time after a step is the communication point plus h, so
@@ -112,8 +77,8 @@ fn tau_is_the_control_for_the_inputs_just_set_and_moves_on_after_a_step() {
     let mut applied = Vector6::zeros();
     for k in 0..50 {
         let x = measured(k);
-        assert_eq!(s.set_real(&vrs(&STATE), x.as_slice()), OK);
-        assert_eq!(s.set_real(&vrs(&APPLIED_TAU), applied.as_slice()), OK);
+        assert_eq!(s.set_real(&FMU.vrs(&STATE), x.as_slice()), OK);
+        assert_eq!(s.set_real(&FMU.vrs(&APPLIED_TAU), applied.as_slice()), OK);
         let sample = Sample::Measured {
             applied: Some(applied),
         };
@@ -140,23 +105,23 @@ fn tau_is_the_control_for_the_inputs_just_set_and_moves_on_after_a_step() {
 /// error is the held state against it).
 #[test]
 fn outputs_after_one_step_belong_to_its_end() {
-    let mut s = started("semantics");
+    let mut s = FMU.started("semantics");
     let x = measured(0);
-    assert_eq!(s.set_real(&vrs(&STATE), x.as_slice()), OK);
-    let z0 = s.real(vr("reference.z"));
+    assert_eq!(s.set_real(&FMU.vrs(&STATE), x.as_slice()), OK);
+    let z0 = s.real(FMU.vr("reference.z"));
     assert_eq!(s.do_step(0.0, 0.05), OK);
     let expected = Reference::eq31(0.05, ControllerParams::default().reference.theta_d).x1d;
-    let z = s.real(vr("reference.z"));
+    let z = s.real(FMU.vr("reference.z"));
     assert_eq!(z, expected[2], "reference.z after the step");
     assert_ne!(z, z0);
-    assert_eq!(s.real(vr("reference.x")), expected[0]);
-    assert_eq!(s.real(vr("reference.theta")), expected[3]);
+    assert_eq!(s.real(FMU.vr("reference.x")), expected[0]);
+    assert_eq!(s.real(FMU.vr("reference.theta")), expected[3]);
     let mut lib = Controller::new(ControllerParams::default()).expect("controller");
     let ext = ReferenceSample::default();
     lib.commit(0.0, &x, &ext, Sample::GAUSS_SEIDEL)
         .expect("commit");
     let held = lib.output(0.05, &x, &ext, Sample::Held);
-    assert_eq!(s.real(vr("error.z")), held.error[2]);
+    assert_eq!(s.real(FMU.vr("error.z")), held.error[2]);
     assert_eq!(tau(&mut s).as_slice(), held.tau.as_slice());
 }
 
@@ -167,20 +132,21 @@ fn outputs_after_one_step_belong_to_its_end() {
 #[test]
 fn applied_tau_fallback_is_gauss_seidel_and_logged_once() {
     let run = |applied: Option<(&[&str], f64)>| {
-        let mut s = Slave::new(&FMI2_FUNCTIONS, "fallback", &guid(), true).expect("instantiate");
+        let mut s =
+            Slave::new(&FMI2_FUNCTIONS, "fallback", &FMU.guid(), true).expect("instantiate");
         assert_eq!(s.initialize(0.0, None), OK);
         let mut out = Vec::new();
         let mut last = [0.0; 6];
         for k in 0..20 {
             let t = k as f64 * H;
-            assert_eq!(s.set_real(&vrs(&STATE), measured(k).as_slice()), OK);
+            assert_eq!(s.set_real(&FMU.vrs(&STATE), measured(k).as_slice()), OK);
             if let Some((names, factor)) = applied {
                 let idx: Vec<usize> = names
                     .iter()
                     .map(|n| APPLIED_TAU.iter().position(|a| a == n).unwrap())
                     .collect();
                 let v: Vec<f64> = idx.iter().map(|&i| factor * last[i]).collect();
-                assert_eq!(s.set_real(&vrs(names), &v), OK);
+                assert_eq!(s.set_real(&FMU.vrs(names), &v), OK);
             }
             last = tau(&mut s);
             out.push(last);
@@ -216,14 +182,14 @@ fn applied_tau_fallback_is_gauss_seidel_and_logged_once() {
 
 #[test]
 fn state_save_restore_and_serialization_reproduce_the_outputs() {
-    let mut a = started("a");
+    let mut a = FMU.started("a");
     let drive = |s: &mut Slave<'_>, from: usize, n: usize| -> Vec<[f64; 6]> {
         (from..from + n)
             .map(|k| {
                 let t = k as f64 * H;
-                assert_eq!(s.set_real(&vrs(&STATE), measured(k).as_slice()), OK);
+                assert_eq!(s.set_real(&FMU.vrs(&STATE), measured(k).as_slice()), OK);
                 let applied = [1.0 + k as f64, 0.0, -20.0, 0.0, 3.0, 0.0];
-                assert_eq!(s.set_real(&vrs(&APPLIED_TAU), &applied), OK);
+                assert_eq!(s.set_real(&FMU.vrs(&APPLIED_TAU), &applied), OK);
                 let out = tau(s);
                 assert_eq!(s.do_step(t, H), OK);
                 out
@@ -240,7 +206,7 @@ fn state_save_restore_and_serialization_reproduce_the_outputs() {
     assert_eq!(drive(&mut a, 100, 100), first);
     assert_eq!(a.free_fmu_state(&mut st), OK);
 
-    let mut b = started("b");
+    let mut b = FMU.started("b");
     let mut restored = FmuState::null();
     assert_eq!(b.de_serialize_fmu_state(&blob, &mut restored), OK);
     assert_eq!(b.set_fmu_state(&restored), OK);
@@ -250,7 +216,10 @@ fn state_save_restore_and_serialization_reproduce_the_outputs() {
     let mut bad = blob.clone();
     bad[blob.len() / 3] ^= 1;
     let mut out = FmuState::null();
-    assert_eq!(started("c").de_serialize_fmu_state(&bad, &mut out), ERROR);
+    assert_eq!(
+        FMU.started("c").de_serialize_fmu_state(&bad, &mut out),
+        ERROR
+    );
 }
 
 #[test]
@@ -262,8 +231,8 @@ fn invalid_parameters_are_refused_with_the_variable_named() {
         ("nominal.vehicle.radius", 0.0),
         ("filter.zeta", -1.0),
     ] {
-        let mut s = Slave::new(&FMI2_FUNCTIONS, "bad", &guid(), false).expect("instantiate");
-        if s.set_real(&[vr(name)], &[value]) != ERROR {
+        let mut s = FMU.instance("bad");
+        if s.set_real(&[FMU.vr(name)], &[value]) != ERROR {
             assert_eq!(s.setup_experiment(0.0, None), OK);
             assert_eq!(s.enter_initialization_mode(), OK);
             assert_eq!(
@@ -278,8 +247,8 @@ fn invalid_parameters_are_refused_with_the_variable_named() {
             "{name}: no message names it: {log:?}"
         );
     }
-    let mut s = Slave::new(&FMI2_FUNCTIONS, "bad", &guid(), false).expect("instantiate");
-    assert_eq!(s.set_integer(&[vr("observer.order")], &[3]), ERROR);
+    let mut s = FMU.instance("bad");
+    assert_eq!(s.set_integer(&[FMU.vr("observer.order")], &[3]), ERROR);
     assert!(s
         .take_messages()
         .iter()
@@ -288,22 +257,25 @@ fn invalid_parameters_are_refused_with_the_variable_named() {
 
 #[test]
 fn observer_order_and_external_reference_are_selected_by_parameters() {
-    let mut s = Slave::new(&FMI2_FUNCTIONS, "ext", &guid(), false).expect("instantiate");
+    let mut s = FMU.instance("ext");
     assert_eq!(
-        s.set_integer(&[vr("reference.mode"), vr("observer.order")], &[1, 2]),
+        s.set_integer(
+            &[FMU.vr("reference.mode"), FMU.vr("observer.order")],
+            &[1, 2]
+        ),
         OK
     );
     assert_eq!(s.initialize(0.0, None), OK);
-    let refs = vrs(&[
+    let refs = FMU.vrs(&[
         "referenceInput.x",
         "referenceInput.z",
         "referenceInput.theta",
     ]);
     assert_eq!(s.set_real(&refs, &[1.5, 3.0, 0.3]), OK);
-    assert_eq!(s.set_real(&vrs(&STATE), measured(0).as_slice()), OK);
-    assert_eq!(s.real(vr("reference.x")), 1.5);
-    assert_eq!(s.real(vr("reference.z")), 3.0);
-    assert_eq!(s.real(vr("reference.theta")), 0.3);
-    let e = s.real(vr("error.x"));
+    assert_eq!(s.set_real(&FMU.vrs(&STATE), measured(0).as_slice()), OK);
+    assert_eq!(s.real(FMU.vr("reference.x")), 1.5);
+    assert_eq!(s.real(FMU.vr("reference.z")), 3.0);
+    assert_eq!(s.real(FMU.vr("reference.theta")), 0.3);
+    let e = s.real(FMU.vr("error.x"));
     assert_eq!(e, measured(0)[0] - 1.5);
 }

@@ -1,16 +1,17 @@
 //! Fuzzing UaavController's C ABI (the harness is
-//! `fmus/shared/fuzz_harness.rs`, shared with UaavPlant). One `#[test]` per
+//! `fmi2_export_testing::fuzz`, shared with UaavPlant). One `#[test]` per
 //! property, so each failing property shows on its own. Bounded budgets by
 //! default (they run in `cargo test --workspace --release`);
 //! `UAAV_FUZZ_CASES=20000` for a long run, `UAAV_FUZZ_SEED` for another
 //! seed; counts print with `--nocapture`.
 
-#[path = "../../shared/fuzz_harness.rs"]
-mod fuzz_harness;
-
-use fmi2_export::driver::Slave;
 use fmi2_export::fmi2::fmi2Status_fmi2OK as OK;
-use fuzz_harness::{blob_of, foreign_blob, BlobFuzzer, Fixture, SequenceFuzzer, Vars, Violation};
+use fmi2_export_testing::blob_of;
+use fmi2_export_testing::driver::Slave;
+use fmi2_export_testing::fuzz::{
+    foreign_blob, BlobFuzzer, Fixture, SequenceFuzzer, Vars, Violation,
+};
+use fmi2_export_testing::Fmu;
 use uaav::interface::{APPLIED_TAU, STATE};
 use uaav::physics::plant::Plant;
 use uaav::physics::PlantParams;
@@ -21,9 +22,10 @@ const SEQUENCES: u32 = 500;
 /// Blobs per property in the bounded budget.
 const BLOBS: u32 = 400;
 
+const FMU: Fmu<UaavController> = Fmu::new(&FMI2_FUNCTIONS);
+
 fn vr(name: &str) -> u32 {
-    fmi2_export::value_reference::<UaavController>(name)
-        .unwrap_or_else(|| panic!("no variable {name}"))
+    FMU.vr(name)
 }
 
 fn fixture() -> Fixture {
@@ -43,7 +45,7 @@ fn fixture() -> Fixture {
     inputs.extend(APPLIED_TAU.iter().zip(applied).map(|(n, v)| (vr(n), v)));
     Fixture {
         functions: &FMI2_FUNCTIONS,
-        guid: fmi2_export::guid::<UaavController>(),
+        guid: FMU.guid(),
         vars: Vars::of::<UaavController>(),
         scenario_inputs: inputs,
     }
@@ -119,6 +121,10 @@ fn blobs() -> BlobFuzzer {
     let foreign = foreign_blob(
         "uaav_plant",
         "UaavPlant",
+        concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../modelDescription/UaavPlant.xml"
+        ),
         &sources[0].1,
         "UaavController",
         20,

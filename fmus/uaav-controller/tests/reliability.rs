@@ -4,19 +4,20 @@
 //! handles, a time that cannot resolve the step (docs/RELIABILITY.md). The
 //! promise checked everywhere: no NaN or infinity leaves under fmi2OK.
 
-use fmi2_export::driver::{FmuState, Slave};
 use fmi2_export::fmi2::{fmi2Status_fmi2Error as ERROR, fmi2Status_fmi2OK as OK};
 use fmi2_export::ModelInfo;
+use fmi2_export_testing::driver::{FmuState, Slave};
+use fmi2_export_testing::{blob_of, last_error, Fmu};
 use uaav_controller::{UaavController, FMI2_FUNCTIONS};
 
-#[path = "../../shared/blob.rs"]
-mod blob;
+use fmi2_export_testing::blob;
 
 const H: f64 = 1e-3;
 
+const FMU: Fmu<UaavController> = Fmu::new(&FMI2_FUNCTIONS);
+
 fn vr(name: &str) -> u32 {
-    fmi2_export::value_reference::<UaavController>(name)
-        .unwrap_or_else(|| panic!("no variable {name}"))
+    FMU.vr(name)
 }
 
 fn info() -> &'static ModelInfo<UaavController> {
@@ -24,33 +25,13 @@ fn info() -> &'static ModelInfo<UaavController> {
 }
 
 fn slave(name: &str) -> Slave<'static> {
-    Slave::new(
-        &FMI2_FUNCTIONS,
-        name,
-        &fmi2_export::guid::<UaavController>(),
-        false,
-    )
-    .expect("instantiate")
+    FMU.instance(name)
 }
 
 fn initialized_with(
     configure: impl FnOnce(&mut Slave<'static>),
 ) -> (Slave<'static>, fmi2_export::fmi2::fmi2Status) {
-    let mut s = slave("c");
-    assert_eq!(s.setup_experiment(0.0, None), OK);
-    assert_eq!(s.enter_initialization_mode(), OK);
-    configure(&mut s);
-    let status = s.exit_initialization_mode();
-    (s, status)
-}
-
-fn last_error(s: &mut Slave<'_>) -> String {
-    s.take_messages()
-        .into_iter()
-        .filter(|m| m.status >= ERROR)
-        .map(|m| m.message)
-        .next_back()
-        .unwrap_or_default()
+    FMU.initialized_with("c", configure)
 }
 
 /// Every Real variable's value reference (outputs, inputs, parameters).
@@ -79,15 +60,6 @@ fn read_all_finite_or_error(s: &mut Slave<'_>, what: &str) -> fmi2_export::fmi2:
         assert!(!last_error(s).is_empty(), "{what}: no logged reason");
     }
     status
-}
-
-fn blob_of(s: &mut Slave<'_>) -> Vec<u8> {
-    let mut st = FmuState::null();
-    assert_eq!(s.get_fmu_state(&mut st), OK);
-    let (status, blob) = s.serialize_fmu_state(&st);
-    assert_eq!(status, OK);
-    assert_eq!(s.free_fmu_state(&mut st), OK);
-    blob
 }
 
 /// A step of 5e-324 s (the smallest positive double): the observer's

@@ -1,18 +1,17 @@
 //! Resources of UaavController through its C ABI (shared code:
-//! `fmus/shared/resources.rs`): 1,000 live instances, flat RSS over
+//! `fmi2_export_testing::resources`): 1,000 live instances, flat RSS over
 //! 20,000 instantiate/free cycles (also with FMU states left to
 //! fmi2FreeInstance), and 8 threads matching a serial run.
 
-#[path = "../../shared/resources.rs"]
-mod resources;
-
 use fmi2_export::{Causality, Value};
-use resources::Setup;
+use fmi2_export_testing::resources::{self, Setup};
+use fmi2_export_testing::Fmu;
 use uaav_controller::{UaavController, FMI2_FUNCTIONS, VARIABLES};
 
+const FMU: Fmu<UaavController> = Fmu::new(&FMI2_FUNCTIONS);
+
 fn vr(name: &str) -> u32 {
-    fmi2_export::value_reference::<UaavController>(name)
-        .unwrap_or_else(|| panic!("no variable {name}"))
+    FMU.vr(name)
 }
 
 fn setup() -> Setup {
@@ -24,7 +23,7 @@ fn setup() -> Setup {
         .collect();
     Setup {
         functions: &FMI2_FUNCTIONS,
-        guid: fmi2_export::guid::<UaavController>(),
+        guid: FMU.guid(),
         inputs: inputs(),
         outputs,
     }

@@ -3,9 +3,9 @@
 //! load and with wind and waves on (counted on this thread by
 //! allocation-counter's global allocator).
 
-use fmi2_export::driver::Slave;
 use fmi2_export::fmi2::{fmi2Boolean, fmi2Status_fmi2OK as OK};
 use fmi2_export::{Causality, Value};
+use fmi2_export_testing::driver::Slave;
 use uaav_plant::{UaavPlant, FMI2_FUNCTIONS, VARIABLES};
 
 fn vr(name: &str) -> u32 {

@@ -1,29 +1,17 @@
 //! UaavPlant through its own C ABI (the `fmi2*` functions this crate
 //! exports), driven with fmi2-export's driver: the FMI behaviour of docs/design.md §5.
 
-use fmi2_export::driver::{FmuState, Slave};
 use fmi2_export::fmi2::{fmi2Status_fmi2Error as ERROR, fmi2Status_fmi2OK as OK};
+use fmi2_export_testing::driver::{FmuState, Slave};
+use fmi2_export_testing::Fmu;
 use uaav::interface::{APPLIED_TAU, STATE, TAU};
 use uaav_plant::{UaavPlant, FMI2_FUNCTIONS};
 
 const H: f64 = 1e-3;
-
-fn vr(name: &str) -> u32 {
-    fmi2_export::value_reference::<UaavPlant>(name).unwrap_or_else(|| panic!("no variable {name}"))
-}
-
-fn guid() -> String {
-    fmi2_export::guid::<UaavPlant>()
-}
-
-fn started(name: &str) -> Slave<'static> {
-    let mut s = Slave::new(&FMI2_FUNCTIONS, name, &guid(), false).expect("instantiate");
-    assert_eq!(s.initialize(0.0, None), OK);
-    s
-}
+const FMU: Fmu<UaavPlant> = Fmu::new(&FMI2_FUNCTIONS);
 
 fn state_vrs() -> Vec<u32> {
-    STATE.iter().map(|n| vr(n)).collect()
+    STATE.iter().map(|n| FMU.vr(n)).collect()
 }
 
 fn read_state(s: &mut Slave<'_>) -> Vec<f64> {
@@ -36,7 +24,7 @@ fn read_state(s: &mut Slave<'_>) -> Vec<f64> {
 /// Steps `n` times from `t0` with a thrust that varies per step, returning
 /// the bit patterns of the state after each step.
 fn run(s: &mut Slave<'_>, t0: f64, n: usize) -> Vec<Vec<u64>> {
-    let tau = [vr("tau.X"), vr("tau.M")];
+    let tau = [FMU.vr("tau.X"), FMU.vr("tau.M")];
     (0..n)
         .map(|k| {
             let t = t0 + k as f64 * H;
@@ -47,22 +35,14 @@ fn run(s: &mut Slave<'_>, t0: f64, n: usize) -> Vec<Vec<u64>> {
         .collect()
 }
 
-#[test]
-fn declaration_is_consistent() {
-    fmi2_export::check_declaration::<UaavPlant>().expect("declaration");
-}
-
-#[test]
-fn kept_model_description_is_up_to_date() {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../modelDescription/UaavPlant.xml"
-    );
-    let kept = std::fs::read_to_string(path).expect("modelDescription/UaavPlant.xml exists");
-    assert!(
-        kept == uaav_plant::model_description_xml(),
-        "modelDescription/UaavPlant.xml is stale: run `cargo run --release -p fmu-build`"
-    );
+fmi2_export_testing::fmu_tests! {
+    model: UaavPlant,
+    functions: FMI2_FUNCTIONS,
+    library: "uaav_plant",
+    step: H,
+    min_checks: 100,
+    model_description: "../../modelDescription/UaavPlant.xml",
+    regenerate: "cargo run --release -p fmu-build",
 }
 
 #[path = "../../shared/metadata_tests.rs"]
@@ -89,15 +69,8 @@ fn documentation_lists_the_closed_loop_connections() {
 }
 
 #[test]
-fn call_sequence_follows_the_fmi2_state_machine() {
-    let passed = fmi2_export::conformance::check_call_sequence::<UaavPlant>(&FMI2_FUNCTIONS, H)
-        .unwrap_or_else(|failures| panic!("{} failures:\n{}", failures.len(), failures.join("\n")));
-    assert!(passed > 100, "only {passed} checks ran");
-}
-
-#[test]
 fn saving_and_restoring_the_state_reproduces_a_run_bit_for_bit() {
-    let mut s = started("restore");
+    let mut s = FMU.started("restore");
     run(&mut s, 0.0, 200);
     let mut saved = FmuState::null();
     assert_eq!(s.get_fmu_state(&mut saved), OK);
@@ -110,7 +83,7 @@ fn saving_and_restoring_the_state_reproduces_a_run_bit_for_bit() {
 
 #[test]
 fn a_serialized_state_continues_identically_in_a_fresh_instance() {
-    let mut a = started("a");
+    let mut a = FMU.started("a");
     run(&mut a, 0.0, 500);
     let mut st = FmuState::null();
     assert_eq!(a.get_fmu_state(&mut st), OK);
@@ -119,7 +92,7 @@ fn a_serialized_state_continues_identically_in_a_fresh_instance() {
     assert_eq!(a.free_fmu_state(&mut st), OK);
     let expected = run(&mut a, 0.5, 500);
 
-    let mut b = Slave::new(&FMI2_FUNCTIONS, "b", &guid(), false).expect("instantiate");
+    let mut b = FMU.instance("b");
     assert_eq!(b.initialize(0.0, None), OK);
     let mut restored = FmuState::null();
     assert_eq!(b.de_serialize_fmu_state(&blob, &mut restored), OK);
@@ -130,7 +103,7 @@ fn a_serialized_state_continues_identically_in_a_fresh_instance() {
 
 #[test]
 fn corrupted_truncated_and_empty_blobs_are_refused() {
-    let mut a = started("blob");
+    let mut a = FMU.started("blob");
     run(&mut a, 0.0, 10);
     let mut st = FmuState::null();
     assert_eq!(a.get_fmu_state(&mut st), OK);
@@ -144,7 +117,7 @@ fn corrupted_truncated_and_empty_blobs_are_refused() {
         ("truncated", blob[..blob.len() - 9].to_vec()),
         ("empty", Vec::new()),
     ] {
-        let mut fresh = started("victim");
+        let mut fresh = FMU.started("victim");
         let mut out = FmuState::null();
         assert_eq!(
             fresh.de_serialize_fmu_state(&bad, &mut out),
@@ -160,12 +133,12 @@ fn corrupted_truncated_and_empty_blobs_are_refused() {
 
 #[test]
 fn two_instances_in_one_process_are_independent() {
-    let mut a = started("a");
-    let mut b = started("b");
-    let reference = run(&mut started("ref"), 0.0, 300);
+    let mut a = FMU.started("a");
+    let mut b = FMU.started("b");
+    let reference = run(&mut FMU.started("ref"), 0.0, 300);
     // Interleave: b gets another thrust in between, a must not notice.
     let mut got = Vec::new();
-    let tau = [vr("tau.X"), vr("tau.M")];
+    let tau = [FMU.vr("tau.X"), FMU.vr("tau.M")];
     for k in 0..300 {
         let t = k as f64 * H;
         assert_eq!(b.set_real(&tau, &[-100.0, 0.0]), OK);
@@ -177,7 +150,7 @@ fn two_instances_in_one_process_are_independent() {
 }
 
 fn run_one(s: &mut Slave<'_>, t: f64) -> Vec<Vec<u64>> {
-    let tau = [vr("tau.X"), vr("tau.M")];
+    let tau = [FMU.vr("tau.X"), FMU.vr("tau.M")];
     assert_eq!(s.set_real(&tau, &[300.0 + 50.0 * (7.0 * t).sin(), 2.0]), OK);
     assert_eq!(s.do_step(t, H), OK);
     vec![read_state(s).iter().map(|v| v.to_bits()).collect()]
@@ -185,9 +158,9 @@ fn run_one(s: &mut Slave<'_>, t: f64) -> Vec<Vec<u64>> {
 
 #[test]
 fn instances_on_parallel_threads_match_serial_runs() {
-    let serial = run(&mut started("serial"), 0.0, 400);
+    let serial = run(&mut FMU.started("serial"), 0.0, 400);
     let handles: Vec<_> = (0..4)
-        .map(|i| std::thread::spawn(move || run(&mut started(&format!("thread{i}")), 0.0, 400)))
+        .map(|i| std::thread::spawn(move || run(&mut FMU.started(&format!("thread{i}")), 0.0, 400)))
         .collect();
     for h in handles {
         assert_eq!(h.join().expect("thread"), serial);
@@ -201,8 +174,8 @@ fn invalid_parameters_are_refused_with_the_variable_named() {
         ("vehicle.radius", 0.0),
         ("vehicle.Iy", f64::NAN),
     ] {
-        let mut s = Slave::new(&FMI2_FUNCTIONS, "bad", &guid(), false).expect("instantiate");
-        let set = s.set_real(&[vr(name)], &[value]);
+        let mut s = FMU.instance("bad");
+        let set = s.set_real(&[FMU.vr(name)], &[value]);
         let refused_at_set = set == ERROR;
         if !refused_at_set {
             // Passed the declared range (e.g. radius 0 is >= min 0): the
@@ -225,14 +198,14 @@ fn invalid_parameters_are_refused_with_the_variable_named() {
 
 #[test]
 fn do_step_refuses_a_wrong_communication_point_and_bad_step_sizes() {
-    let mut s = started("time");
+    let mut s = FMU.started("time");
     assert_eq!(s.do_step(0.0, H), OK);
     assert_eq!(s.do_step(0.5, H), ERROR);
-    let mut s = started("time");
+    let mut s = FMU.started("time");
     assert_eq!(s.do_step(0.0, 0.0), ERROR);
-    let mut s = started("time");
+    let mut s = FMU.started("time");
     assert_eq!(s.do_step(0.0, f64::NAN), ERROR);
-    let mut s = Slave::new(&FMI2_FUNCTIONS, "stop", &guid(), false).expect("instantiate");
+    let mut s = FMU.instance("stop");
     assert_eq!(s.initialize(0.0, Some(0.01)), OK);
     assert_eq!(s.do_step(0.0, 0.005), OK);
     assert_eq!(
@@ -244,22 +217,22 @@ fn do_step_refuses_a_wrong_communication_point_and_bad_step_sizes() {
 
 #[test]
 fn outputs_are_the_initial_state_in_initialization_mode() {
-    let mut s = Slave::new(&FMI2_FUNCTIONS, "init", &guid(), false).expect("instantiate");
-    assert_eq!(s.set_real(&[vr("initial.eta.z")], &[3.5]), OK);
+    let mut s = FMU.instance("init");
+    assert_eq!(s.set_real(&[FMU.vr("initial.eta.z")], &[3.5]), OK);
     assert_eq!(s.setup_experiment(0.0, None), OK);
     assert_eq!(s.enter_initialization_mode(), OK);
-    assert_eq!(s.real(vr("eta.z")), 3.5);
-    assert_eq!(s.real(vr("height")), -3.5);
-    assert_eq!(s.integer(vr("phase")), 1);
+    assert_eq!(s.real(FMU.vr("eta.z")), 3.5);
+    assert_eq!(s.real(FMU.vr("height")), -3.5);
+    assert_eq!(s.integer(FMU.vr("phase")), 1);
     assert_eq!(s.exit_initialization_mode(), OK);
-    assert_eq!(s.real(vr("eta.theta")), 0.698);
+    assert_eq!(s.real(FMU.vr("eta.theta")), 0.698);
 }
 
 #[test]
 fn a_step_of_10_ms_ends_where_ten_steps_of_1_ms_end() {
-    let mut a = started("fine");
-    let mut b = started("coarse");
-    let tau = [vr("tau.X")];
+    let mut a = FMU.started("fine");
+    let mut b = FMU.started("coarse");
+    let tau = [FMU.vr("tau.X")];
     assert_eq!(a.set_real(&tau, &[400.0]), OK);
     assert_eq!(b.set_real(&tau, &[400.0]), OK);
     for k in 0..1000 {
@@ -284,14 +257,14 @@ fn a_step_of_10_ms_ends_where_ten_steps_of_1_ms_end() {
 /// taken afterwards.
 #[test]
 fn applied_tau_is_the_tau_held_over_the_last_step() {
-    let tau_vrs: Vec<u32> = TAU.iter().map(|n| vr(n)).collect();
-    let applied_vrs: Vec<u32> = APPLIED_TAU.iter().map(|n| vr(n)).collect();
+    let tau_vrs: Vec<u32> = TAU.iter().map(|n| FMU.vr(n)).collect();
+    let applied_vrs: Vec<u32> = APPLIED_TAU.iter().map(|n| FMU.vr(n)).collect();
     let read = |s: &mut Slave<'_>| {
         let mut out = [0.0; 6];
         assert_eq!(s.get_real(&applied_vrs, &mut out), OK);
         out
     };
-    let mut s = started("applied");
+    let mut s = FMU.started("applied");
     assert_eq!(read(&mut s), [0.0; 6]);
     let mut t = 0.0;
     let mut held = [0.0; 6];
@@ -312,16 +285,16 @@ fn applied_tau_is_the_tau_held_over_the_last_step() {
 /// outputs there: `disturbance.X` follows `synthetic.scale` at once.
 #[test]
 fn a_tunable_parameter_change_updates_the_disturbance_output_at_once() {
-    let mut s = started("retune");
+    let mut s = FMU.started("retune");
     assert_eq!(s.do_step(0.0, 0.1), OK);
-    let d = s.real(vr("disturbance.X"));
+    let d = s.real(FMU.vr("disturbance.X"));
     // eq 30 at t = 0.1: X = 5 sin(0.2π) + 2.5 cos(0.1π).
     let pi = std::f64::consts::PI;
     let expected = 5.0 * (0.2 * pi).sin() + 2.5 * (0.1 * pi).cos();
     assert!((d - expected).abs() < 1e-12, "{d} vs {expected}");
-    assert_eq!(s.set_real(&[vr("synthetic.scale")], &[2.0]), OK);
-    let doubled = s.real(vr("disturbance.X"));
+    assert_eq!(s.set_real(&[FMU.vr("synthetic.scale")], &[2.0]), OK);
+    let doubled = s.real(FMU.vr("disturbance.X"));
     assert!((doubled - 2.0 * expected).abs() < 1e-12, "{doubled}");
-    assert_eq!(s.set_boolean(&[vr("synthetic.enabled")], &[0]), OK);
-    assert_eq!(s.real(vr("disturbance.X")), 0.0);
+    assert_eq!(s.set_boolean(&[FMU.vr("synthetic.enabled")], &[0]), OK);
+    assert_eq!(s.real(FMU.vr("disturbance.X")), 0.0);
 }

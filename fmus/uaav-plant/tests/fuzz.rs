@@ -1,15 +1,16 @@
-//! Fuzzing UaavPlant's C ABI (the harness is `fmus/shared/fuzz_harness.rs`,
-//! shared with UaavController). One `#[test]` per property, so each failing
+//! Fuzzing UaavPlant's C ABI (the harness is
+//! `fmi2_export_testing::fuzz`, shared with UaavController). One `#[test]` per property, so each failing
 //! property shows on its own. Bounded budgets by default (they run in
 //! `cargo test --workspace --release`); `UAAV_FUZZ_CASES=20000` for a long
 //! run, `UAAV_FUZZ_SEED` for another seed; counts print with `--nocapture`.
 
-#[path = "../../shared/fuzz_harness.rs"]
-mod fuzz_harness;
-
-use fmi2_export::driver::Slave;
 use fmi2_export::fmi2::fmi2Status_fmi2OK as OK;
-use fuzz_harness::{blob_of, foreign_blob, BlobFuzzer, Fixture, SequenceFuzzer, Vars, Violation};
+use fmi2_export_testing::blob_of;
+use fmi2_export_testing::driver::Slave;
+use fmi2_export_testing::fuzz::{
+    foreign_blob, BlobFuzzer, Fixture, SequenceFuzzer, Vars, Violation,
+};
+use fmi2_export_testing::Fmu;
 use uaav::interface::TAU;
 use uaav_plant::{UaavPlant, FMI2_FUNCTIONS};
 
@@ -18,8 +19,10 @@ const SEQUENCES: u32 = 500;
 /// Blobs per property in the bounded budget.
 const BLOBS: u32 = 400;
 
+const FMU: Fmu<UaavPlant> = Fmu::new(&FMI2_FUNCTIONS);
+
 fn vr(name: &str) -> u32 {
-    fmi2_export::value_reference::<UaavPlant>(name).unwrap_or_else(|| panic!("no variable {name}"))
+    FMU.vr(name)
 }
 
 fn fixture() -> Fixture {
@@ -27,7 +30,7 @@ fn fixture() -> Fixture {
     let tau = [300.0, 0.0, 0.0, 0.0, 2.0, 0.0];
     Fixture {
         functions: &FMI2_FUNCTIONS,
-        guid: fmi2_export::guid::<UaavPlant>(),
+        guid: FMU.guid(),
         vars: Vars::of::<UaavPlant>(),
         scenario_inputs: TAU.iter().zip(tau).map(|(n, x)| (vr(n), x)).collect(),
     }
@@ -112,6 +115,10 @@ fn blobs() -> BlobFuzzer {
     let foreign = foreign_blob(
         "uaav_controller",
         "UaavController",
+        concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../modelDescription/UaavController.xml"
+        ),
         &sources[0].1,
         "UaavPlant",
         20,

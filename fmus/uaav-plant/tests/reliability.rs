@@ -4,45 +4,36 @@
 //! work limit (fmi2Discard and the status queries), an undefined tolerance,
 //! a time that cannot resolve the step (docs/RELIABILITY.md).
 
-use fmi2_export::driver::{FmuState, Slave};
 use fmi2_export::fmi2::{
     fmi2StatusKind_fmi2DoStepStatus as DO_STEP_STATUS,
     fmi2StatusKind_fmi2LastSuccessfulTime as LAST_SUCCESSFUL_TIME,
     fmi2StatusKind_fmi2Terminated as TERMINATED, fmi2Status_fmi2Discard as DISCARD,
     fmi2Status_fmi2Error as ERROR, fmi2Status_fmi2OK as OK,
 };
+use fmi2_export_testing::driver::{FmuState, Slave};
+use fmi2_export_testing::{blob_of, last_error, Fmu};
 use uaav::interface::STATE;
 use uaav_plant::{UaavPlant, FMI2_FUNCTIONS};
 
-#[path = "../../shared/blob.rs"]
-mod blob;
+use fmi2_export_testing::blob;
 
 const H: f64 = 1e-3;
 
+const FMU: Fmu<UaavPlant> = Fmu::new(&FMI2_FUNCTIONS);
+
 fn vr(name: &str) -> u32 {
-    fmi2_export::value_reference::<UaavPlant>(name).unwrap_or_else(|| panic!("no variable {name}"))
+    FMU.vr(name)
 }
 
 fn slave(name: &str) -> Slave<'static> {
-    Slave::new(
-        &FMI2_FUNCTIONS,
-        name,
-        &fmi2_export::guid::<UaavPlant>(),
-        false,
-    )
-    .expect("instantiate")
+    FMU.instance(name)
 }
 
 /// An instance in InitializationMode after `configure`, then initialized.
 fn initialized_with(
     configure: impl FnOnce(&mut Slave<'static>),
 ) -> (Slave<'static>, fmi2_export::fmi2::fmi2Status) {
-    let mut s = slave("p");
-    assert_eq!(s.setup_experiment(0.0, None), OK);
-    assert_eq!(s.enter_initialization_mode(), OK);
-    configure(&mut s);
-    let status = s.exit_initialization_mode();
-    (s, status)
+    FMU.initialized_with("p", configure)
 }
 
 /// Waves on, hull slices and wing strips at their declared maximum (4096).
@@ -57,29 +48,11 @@ fn largest_resolution_with_waves(s: &mut Slave<'static>) {
     );
 }
 
-fn last_error(s: &mut Slave<'_>) -> String {
-    s.take_messages()
-        .into_iter()
-        .filter(|m| m.status >= ERROR)
-        .map(|m| m.message)
-        .next_back()
-        .unwrap_or_default()
-}
-
 fn all_reals(s: &mut Slave<'_>) -> (fmi2_export::fmi2::fmi2Status, Vec<f64>) {
     let vrs: Vec<u32> = STATE.iter().map(|n| vr(n)).collect();
     let mut out = vec![0.0; vrs.len()];
     let status = s.get_real(&vrs, &mut out);
     (status, out)
-}
-
-fn blob_of(s: &mut Slave<'_>) -> Vec<u8> {
-    let mut st = FmuState::null();
-    assert_eq!(s.get_fmu_state(&mut st), OK);
-    let (status, blob) = s.serialize_fmu_state(&st);
-    assert_eq!(status, OK);
-    assert_eq!(s.free_fmu_state(&mut st), OK);
-    blob
 }
 
 /// README "Reliability": every resolution at its declared maximum (4096

@@ -9,7 +9,7 @@ use std::sync::Mutex;
 
 use fmi_sys::fmi2::*;
 
-use crate::functions::Fmi2Functions;
+use fmi2_export::Fmi2Functions;
 
 /// One message received by the logger callback.
 #[derive(Debug, Clone, PartialEq, Eq)]

@@ -5,7 +5,7 @@
 //! For every reachable state (Instantiated, InitializationMode,
 //! StepComplete, Terminated, Error) and every function, a fresh instance is
 //! driven into the state and the function is called once with valid
-//! arguments: where [`state::TABLE`](crate::state::TABLE) allows the call it
+//! arguments: where [`state::TABLE`](fmi2_export::state::TABLE) allows the call it
 //! must return a status below fmi2Error, elsewhere exactly fmi2Error with a
 //! logged message. The optional functions this layer does not provide
 //! (directional and input/output derivatives, cancelling a step that is
@@ -27,9 +27,9 @@ use std::ptr;
 use fmi_sys::fmi2::*;
 
 use crate::driver::{FmuState, Instantiation, Slave};
-use crate::functions::Fmi2Functions;
-use crate::model::{Causality, Initial, Model, Value, Variability, Variable};
-use crate::state::{Function, State, TABLE};
+use fmi2_export::state::{Function, State, TABLE};
+use fmi2_export::Fmi2Functions;
+use fmi2_export::{Causality, Initial, Model, Value, Variability, Variable};
 
 /// Functions this layer never provides: always fmi2Error.
 pub const UNSUPPORTED: [Function; 4] = [
@@ -381,12 +381,12 @@ fn probe(
 }
 
 /// Runs the whole check on `f`, the C ABI of an FMU made with this layer
-/// for the model `M` (its GUID is [`crate::guid::<M>()`](crate::guid), its
+/// for the model `M` (its GUID is [`fmi2_export::guid::<M>()`](fmi2_export::guid), its
 /// probe variables [`ProbeVariables::pick::<M>()`](ProbeVariables::pick)).
 /// `step` is a step size the model accepts from t = 0. Returns the number of
 /// checks passed, or every failure.
 pub fn check_call_sequence<M: Model>(f: &Fmi2Functions, step: f64) -> Result<usize, Vec<String>> {
-    let guid = crate::guid::<M>();
+    let guid = fmi2_export::guid::<M>();
     let guid = guid.as_str();
     let vars = ProbeVariables::pick::<M>();
     let mut failures = Vec::new();

@@ -1,15 +1,13 @@
-//! Resource tests shared by both FMU crates (`tests/resources.rs`, included
-//! with `#[path]`): many live instances, flat memory over many
+//! Resource tests of any FMU (the FMU crates' `tests/resources.rs` use
+//! them): many live instances, flat memory over many
 //! instantiate/free cycles (with and without unfreed FMU states), and
 //! independent instances on threads. RSS is process-wide, so every test
 //! holds [`LOCK`] and the tests of one binary never overlap.
 
-#![allow(dead_code)] // each crate's test file uses its own subset
-
 use std::sync::Mutex;
 use std::time::Instant;
 
-use fmi2_export::driver::{FmuState, Slave};
+use crate::driver::{FmuState, Slave};
 use fmi2_export::fmi2::fmi2Status_fmi2OK as OK;
 use fmi2_export::Fmi2Functions;
 

@@ -1,5 +1,5 @@
-//! A model-generic fuzzer of an FMU's C ABI, shared by the fuzz tests of
-//! both FMU crates (`tests/fuzz.rs`, included with `#[path]`).
+//! A model-generic fuzzer of an FMU's C ABI (the FMU crates' `tests/fuzz.rs`
+//! use it).
 //!
 //! Two fuzzers:
 //!
@@ -20,8 +20,6 @@
 //! `UAAV_FUZZ_SEED` or `PROPTEST_RNG_SEED` says otherwise. Every test prints
 //! its counts to stdout (`cargo test ... -- --nocapture`).
 
-#![allow(dead_code)] // each crate's test file uses its own subset
-
 use std::cell::RefCell;
 use std::ffi::{c_char, CStr};
 use std::fmt;
@@ -29,7 +27,8 @@ use std::path::PathBuf;
 use std::ptr;
 use std::time::{Duration, Instant};
 
-use fmi2_export::driver::{FmuState, Instantiation, Slave};
+use crate::blob_of;
+use crate::driver::{FmuState, Instantiation, Slave};
 use fmi2_export::fmi2::*;
 use fmi2_export::{Causality, Fmi2Functions, Model, Value};
 use proptest::prelude::*;
@@ -243,7 +242,10 @@ pub const SCENARIO_H: f64 = 1e-3;
 /// [`SCENARIO_STEPS`] steps of [`SCENARIO_H`] with the fixture's inputs, then
 /// every Real variable; the result is the bit patterns, or the first call
 /// that did not return fmi2OK.
-pub fn scenario(fx: &Fixture, c: fmi2Component) -> Result<Vec<u64>, String> {
+///
+/// # Safety
+/// `c` must be a live instance made by `fx.functions`, in Instantiated.
+pub unsafe fn scenario(fx: &Fixture, c: fmi2Component) -> Result<Vec<u64>, String> {
     let f = fx.functions;
     let ok = |what: &str, s: fmi2Status| {
         if s == fmi2Status_fmi2OK {
@@ -291,7 +293,8 @@ pub fn scenario(fx: &Fixture, c: fmi2Component) -> Result<Vec<u64>, String> {
 /// The scenario on a fresh instance (the reference for recovery).
 pub fn fresh_scenario(fx: &Fixture) -> Vec<u64> {
     let s = Slave::new(fx.functions, "reference", &fx.guid, false).expect("instantiate");
-    scenario(fx, s.component()).expect("the scenario runs on a fresh instance")
+    // SAFETY: a live instance of `fx.functions`, just instantiated.
+    unsafe { scenario(fx, s.component()) }.expect("the scenario runs on a fresh instance")
 }
 
 // ---------------------------------------------------------------------------
@@ -383,6 +386,7 @@ pub type KindPick = i32;
 
 /// One call of the fuzzer.
 #[derive(Debug, Clone)]
+#[allow(missing_docs)] // each variant's comment describes its fields
 pub enum Call {
     /// fmi2GetTypesPlatform and fmi2GetVersion.
     Versions,
@@ -1661,7 +1665,9 @@ impl Run<'_> {
         let s = self.timed("fmi2Reset", || unsafe { (f.reset.unwrap())(comp) });
         let result = if s == fmi2Status_fmi2OK {
             let t0 = Instant::now();
-            let r = scenario(self.fx, comp);
+            // SAFETY: `comp` is the live instance of this run, just reset
+            // to Instantiated.
+            let r = unsafe { scenario(self.fx, comp) };
             let dt = t0.elapsed();
             if dt > call_bound() {
                 self.out.violations.push((
@@ -1854,6 +1860,7 @@ impl SequenceFuzzer {
 
 /// One change to a blob.
 #[derive(Debug, Clone)]
+#[allow(missing_docs)] // each variant's comment describes its fields
 pub enum Mutation {
     /// Flip bit `bit` of byte (`at` mod length).
     FlipBit { at: usize, bit: u8 },
@@ -1950,7 +1957,7 @@ pub fn mutate(blob: &[u8], foreign: &[u8], case: &BlobCase) -> Vec<u8> {
     }
     if case.fix_crc && b.len() >= 4 {
         let n = b.len() - 4;
-        let crc = crc32fast::hash(&b[..n]);
+        let crc = crate::blob::crc32(&b[..n]);
         b[n..].copy_from_slice(&crc.to_le_bytes());
     }
     b
@@ -2053,7 +2060,8 @@ impl BlobFuzzer {
                             status_name(r)
                         )));
                     }
-                    match scenario(&self.fx, s.component()) {
+                    // SAFETY: the live instance `s`, reset to Instantiated.
+                    match unsafe { scenario(&self.fx, s.component()) } {
                     Ok(bits) if bits == reference => Ok(()),
                     Ok(_) => Err(TestCaseError::fail("after the refusal and fmi2Reset the scenario differs from a fresh instance")),
                     Err(e) => Err(TestCaseError::fail(format!("after the refusal and fmi2Reset: {e}"))),
@@ -2176,16 +2184,6 @@ impl BlobFuzzer {
     }
 }
 
-/// Serializes the current state of `s`.
-pub fn blob_of(s: &mut Slave<'_>) -> Vec<u8> {
-    let mut st = FmuState::null();
-    assert_eq!(s.get_fmu_state(&mut st), fmi2Status_fmi2OK);
-    let (status, blob) = s.serialize_fmu_state(&st);
-    assert_eq!(status, fmi2Status_fmi2OK);
-    assert_eq!(s.free_fmu_state(&mut st), fmi2Status_fmi2OK);
-    blob
-}
-
 /// The directory of the test binary's profile (`target/<profile>`), where
 /// cargo puts the FMU crates' cdylibs.
 pub fn profile_dir() -> Option<PathBuf> {
@@ -2194,20 +2192,16 @@ pub fn profile_dir() -> Option<PathBuf> {
     Some(exe.parent()?.parent()?.to_path_buf())
 }
 
-/// The GUID in a kept modelDescription.xml (`modelDescription/<id>.xml`).
-pub fn kept_guid(identifier: &str) -> Option<String> {
-    let path = format!(
-        "{}/../../modelDescription/{identifier}.xml",
-        env!("CARGO_MANIFEST_DIR")
-    );
+/// The GUID in a kept modelDescription.xml file.
+pub fn kept_guid(path: &str) -> Option<String> {
     let xml = std::fs::read_to_string(path).ok()?;
     let at = xml.find(" guid=\"")? + 7;
     Some(xml[at..].split('"').next()?.to_string())
 }
 
 /// The other FMU's blob: from its cdylib built in the same profile
-/// directory (`lib<library>.so`, loaded with [`Fmi2Functions::load`]),
-/// instantiated with the GUID of its kept modelDescription.xml and stepped
+/// directory (`lib<library>.so`, loaded with [`crate::load`]),
+/// instantiated with the GUID of its kept modelDescription.xml (`kept_xml`) and stepped
 /// `steps` times. The two FMU crates cannot be linked into one test binary
 /// (both export the `fmi2*` symbols), and the cdylib of the other crate is
 /// built by `cargo test --workspace` but not by `cargo test -p <this
@@ -2218,16 +2212,17 @@ pub fn kept_guid(identifier: &str) -> Option<String> {
 pub fn foreign_blob(
     library: &str,
     identifier: &str,
+    kept_xml: &str,
     own: &[u8],
     own_identifier: &str,
     steps: usize,
 ) -> (String, Vec<u8>) {
-    let guid = kept_guid(identifier).expect("the other FMU's kept modelDescription.xml has a GUID");
+    let guid = kept_guid(kept_xml).expect("the other FMU's kept modelDescription.xml has a GUID");
     if let Some(dir) = profile_dir() {
         let path = dir.join(format!("lib{library}.so"));
         if path.exists() {
             // SAFETY: a cdylib of this workspace exporting the FMI 2.0 API.
-            if let Ok(table) = unsafe { Fmi2Functions::load(&path) } {
+            if let Ok(table) = unsafe { crate::load(&path) } {
                 // The instance is freed before the table (and its library) is dropped.
                 let blob = Slave::new(&table, "foreign", &guid, false)
                     .ok()
@@ -2267,7 +2262,7 @@ pub fn synthesize_foreign(own: &[u8], identifier: &str, guid: &str) -> Vec<u8> {
         b.extend_from_slice(s.as_bytes());
     }
     b.extend_from_slice(rest);
-    let crc = crc32fast::hash(&b);
+    let crc = crate::blob::crc32(&b);
     b.extend_from_slice(&crc.to_le_bytes());
     b
 }

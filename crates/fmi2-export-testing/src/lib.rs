@@ -1,25 +1,137 @@
 //! The test harness of `fmi2-export` FMUs, kept out of the FMU binaries: a
 //! dev-dependency of an FMU crate, never a normal dependency (so no FMU
-//! links libloading, the C logger shim or this code).
+//! links libloading, the C logger shim, proptest or this code).
 //!
 //! - [`driver`]: a small master that drives one instance through an
 //!   [`Fmi2Functions`] table and records its log messages;
 //! - [`conformance`]: a checker of the FMI 2.0 calling sequence against
 //!   [`fmi2_export::state::TABLE`];
 //! - [`load`]: a built FMU shared library as such a table;
-//! - [`fmu_tests!`]: the standard tests of an FMU crate in a few lines.
+//! - [`Fmu`]: value references, GUID and ready instances of one model, the
+//!   preamble every FMU test file needs;
+//! - [`fmu_tests!`]: the standard tests of an FMU crate in a few lines;
+//! - [`fuzz`]: call-sequence and blob fuzzers of any FMU's C ABI;
+//! - [`resources`]: many instances, flat memory, threads;
+//! - [`blob`]: editing serialized FMU states as an attacker would.
 //!
 //! What may not live here: anything an FMU needs at run time (that is
-//! `fmi2-export`).
+//! `fmi2-export`), and anything about one particular model (that is the
+//! FMU crate's own tests).
 #![deny(unsafe_op_in_unsafe_fn)]
 #![warn(missing_docs)]
 
+pub mod blob;
 pub mod conformance;
 pub mod driver;
+pub mod fuzz;
 mod loader;
+pub mod resources;
+
+use std::marker::PhantomData;
+
+use driver::{FmuState, Slave};
+use fmi2_export::fmi2::{fmi2Status, fmi2Status_fmi2Error, fmi2Status_fmi2OK};
+use fmi2_export::Model;
 
 pub use fmi2_export::Fmi2Functions;
 pub use loader::{load, LoadError};
+
+/// One model's FMU as its tests see it: the function table (usually the
+/// crate's `FMI2_FUNCTIONS`) and the model's declaration.
+///
+/// ```ignore
+/// const FMU: Fmu<UaavPlant> = Fmu::new(&FMI2_FUNCTIONS);
+/// let mut s = FMU.started("a");
+/// s.set_real(&[FMU.vr("tau.X")], &[300.0]);
+/// ```
+pub struct Fmu<M> {
+    functions: &'static Fmi2Functions,
+    model: PhantomData<fn() -> M>,
+}
+
+impl<M: Model> Fmu<M> {
+    /// The FMU of model `M` whose fmi2 functions are `functions`.
+    pub const fn new(functions: &'static Fmi2Functions) -> Self {
+        Self {
+            functions,
+            model: PhantomData,
+        }
+    }
+
+    /// The function table.
+    pub fn functions(&self) -> &'static Fmi2Functions {
+        self.functions
+    }
+
+    /// The value reference of variable `name`; panics naming it when the
+    /// model has no such variable.
+    pub fn vr(&self, name: &str) -> u32 {
+        fmi2_export::value_reference::<M>(name).unwrap_or_else(|| panic!("no variable {name}"))
+    }
+
+    /// The value references of `names`, in order.
+    pub fn vrs(&self, names: &[&str]) -> Vec<u32> {
+        names.iter().map(|n| self.vr(n)).collect()
+    }
+
+    /// The model's GUID.
+    pub fn guid(&self) -> String {
+        fmi2_export::guid::<M>()
+    }
+
+    /// A new instance (logging off), in Instantiated.
+    pub fn instance(&self, name: &str) -> Slave<'static> {
+        Slave::new(self.functions, name, &self.guid(), false).expect("instantiate")
+    }
+
+    /// A new instance initialized at t = 0 (no stop time), in StepComplete.
+    pub fn started(&self, name: &str) -> Slave<'static> {
+        let mut s = self.instance(name);
+        assert_eq!(
+            s.initialize(0.0, None),
+            fmi2Status_fmi2OK,
+            "initialize {name}"
+        );
+        s
+    }
+
+    /// A new instance in InitializationMode after `configure`, then the
+    /// status of fmi2ExitInitializationMode.
+    pub fn initialized_with(
+        &self,
+        name: &str,
+        configure: impl FnOnce(&mut Slave<'static>),
+    ) -> (Slave<'static>, fmi2Status) {
+        let mut s = self.instance(name);
+        assert_eq!(s.setup_experiment(0.0, None), fmi2Status_fmi2OK);
+        assert_eq!(s.enter_initialization_mode(), fmi2Status_fmi2OK);
+        configure(&mut s);
+        let status = s.exit_initialization_mode();
+        (s, status)
+    }
+}
+
+/// The last message `s` logged with status fmi2Error or worse (empty when
+/// none); takes all recorded messages.
+pub fn last_error(s: &mut Slave<'_>) -> String {
+    s.take_messages()
+        .into_iter()
+        .filter(|m| m.status >= fmi2Status_fmi2Error)
+        .map(|m| m.message)
+        .next_back()
+        .unwrap_or_default()
+}
+
+/// The serialized current state of `s` (get, serialize, free: each must be
+/// fmi2OK).
+pub fn blob_of(s: &mut Slave<'_>) -> Vec<u8> {
+    let mut st = FmuState::null();
+    assert_eq!(s.get_fmu_state(&mut st), fmi2Status_fmi2OK);
+    let (status, blob) = s.serialize_fmu_state(&st);
+    assert_eq!(status, fmi2Status_fmi2OK);
+    assert_eq!(s.free_fmu_state(&mut st), fmi2Status_fmi2OK);
+    blob
+}
 
 /// The shared library `lib<name>.so` that cargo built for the package of
 /// the running test (next to the test executable or one directory up), if
