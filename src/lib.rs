@@ -8,6 +8,11 @@
 //! - [`interface`]: the variable names that wire the two (docs/design.md §5);
 //! - with the `cli` feature: [`master`] (co-simulation of an SSP package),
 //!   [`report`] (metrics and figures) and [`paper`] (the main job).
+//!
+//! What may not live here: FMI export code (that is `fmi2-export` and the
+//! FMU crates under `fmus/`), and, without the `cli` feature, anything that
+//! does I/O or pulls a dependency the FMUs do not need: the FMU crates
+//! depend on this crate with `default-features = false`.
 
 pub mod control;
 pub mod interface;

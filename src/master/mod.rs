@@ -14,7 +14,10 @@
 //! - [`package`] writes FMU archives the way fmu-build does.
 //!
 //! Nothing here knows the UAAV FMUs: the master runs whatever FMUs the
-//! SSP names, wired by its connections.
+//! SSP names, wired by its connections. What may not live here: anything
+//! specific to this vehicle (that is [`crate::paper`] and
+//! [`crate::interface`]), and packaging rules of its own (platform folders
+//! and archive layout are `fmi2-package`'s).
 //!
 //! This file holds only the module list and the errors shared across the
 //! modules ([`MasterError`], [`FormError`]); each module's errors are typed

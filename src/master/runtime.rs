@@ -483,17 +483,30 @@ mod tests {
 
     #[test]
     fn a_missing_binary_names_the_platforms_the_fmu_has() {
+        // The FMU holds binaries for two platforms, neither the host's.
+        let host = fmi2_package::Platform::host().expect("a platform FMI 2.0 names");
+        let others: Vec<&str> = fmi2_package::Platform::ALL
+            .iter()
+            .map(|p| p.folder())
+            .filter(|&f| f != host.folder())
+            .take(2)
+            .collect();
         let dir = std::env::temp_dir().join(format!("uaav-runtime-{}", std::process::id()));
-        std::fs::create_dir_all(dir.join("binaries/win64")).unwrap();
-        std::fs::create_dir_all(dir.join("binaries/darwin64")).unwrap();
-        let e = prepare(&dir.join("binaries/linux64/X.so"), "binaries/linux64/X.so")
-            .unwrap_err()
-            .to_string();
+        for folder in &others {
+            std::fs::create_dir_all(dir.join("binaries").join(folder)).unwrap();
+        }
+        let shown = host.binary_path("X");
+        let e = prepare(&dir.join(&shown), &shown).unwrap_err().to_string();
         std::fs::remove_dir_all(&dir).unwrap();
+        let mut listed = others.clone();
+        listed.sort();
         assert_eq!(
             e,
-            "cannot load binaries/linux64/X.so: the FMU has no binary for this platform \
-             (binaries/ holds: darwin64, win64)"
+            format!(
+                "cannot load {shown}: the FMU has no binary for this platform \
+                 (binaries/ holds: {})",
+                listed.join(", ")
+            )
         );
     }
 }

@@ -1,5 +1,6 @@
 //! The paper's figures and the summary metrics of one closed-loop run
-//! (docs/design.md §7, issue 4).
+//! (docs/design.md §7). Reads results; runs nothing (simulating is
+//! [`crate::master`]'s, the scenario [`crate::paper`]'s).
 //!
 //! Input is a [`Table`]: a `time` column and columns named
 //! `component.variable` with the components `plant` and `controller` and the

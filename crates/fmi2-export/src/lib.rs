@@ -34,6 +34,10 @@
 //!   (by address, nothing behind it is read), and fmi2FreeInstance frees every
 //!   state the master did not. A serialized state is checked after decoding
 //!   against the rules of a state the FMU could have made ([`snapshot`]).
+//!
+//! What may not live here: anything about one particular model (that is the
+//! FMU crate's), test-harness code (`fmi2-export-testing`, a dev-dependency,
+//! so that no FMU binary carries it), and packaging (`fmi2-package`).
 #![deny(unsafe_op_in_unsafe_fn)]
 #![warn(missing_docs)]
 

@@ -11,6 +11,10 @@
 //!   an `.fmu`.
 //! - [`Search`]: where a built package is looked for (an environment
 //!   variable's folder, else next to the executable, `target/fmu/`, `.`).
+//!
+//! What may not live here: building (cargo, zig: that is the build tool's)
+//! and anything about one model (its XML and documentation come from
+//! `fmi2-export` and the FMU crate).
 
 mod archive;
 mod locate;
