@@ -27,8 +27,8 @@ use std::path::PathBuf;
 use std::ptr;
 use std::time::{Duration, Instant};
 
-use crate::blob_of;
 use crate::driver::{FmuState, Instantiation, Slave};
+use crate::{blob_of, Fmu};
 use fmi2_export::fmi2::*;
 use fmi2_export::{Causality, Fmi2Functions, Model, Value};
 use proptest::prelude::*;
@@ -227,6 +227,37 @@ pub struct Fixture {
     pub vars: Vars,
     /// Inputs set before every step of the recovery scenario (vr, value).
     pub scenario_inputs: Vec<(u32, f64)>,
+}
+
+impl Fixture {
+    /// The fixture of `fmu`, with the inputs of its recovery scenario.
+    pub fn new<M: Model>(fmu: &Fmu<M>, scenario_inputs: Vec<(u32, f64)>) -> Self {
+        Self {
+            functions: fmu.functions(),
+            guid: fmu.guid(),
+            vars: Vars::of::<M>(),
+            scenario_inputs,
+        }
+    }
+
+    /// The blob of an instance that `configure` set up in Instantiated,
+    /// then initialized and stepped `steps` times (1 ms) with the scenario
+    /// inputs: a real state to mutate.
+    pub fn stepped_blob(
+        &self,
+        steps: usize,
+        configure: impl FnOnce(&mut Slave<'static>),
+    ) -> Vec<u8> {
+        let mut s = Slave::new(self.functions, "source", &self.guid, false).expect("instantiate");
+        configure(&mut s);
+        assert_eq!(s.initialize(0.0, None), fmi2Status_fmi2OK);
+        let (vrs, x): (Vec<u32>, Vec<f64>) = self.scenario_inputs.iter().copied().unzip();
+        for k in 0..steps {
+            assert_eq!(s.set_real(&vrs, &x), fmi2Status_fmi2OK);
+            assert_eq!(s.do_step(k as f64 * 1e-3, 1e-3), fmi2Status_fmi2OK);
+        }
+        blob_of(&mut s)
+    }
 }
 
 // ---------------------------------------------------------------------------

@@ -8,8 +8,9 @@ use std::sync::Mutex;
 use std::time::Instant;
 
 use crate::driver::{FmuState, Slave};
+use crate::Fmu;
 use fmi2_export::fmi2::fmi2Status_fmi2OK as OK;
-use fmi2_export::Fmi2Functions;
+use fmi2_export::{Causality, Fmi2Functions, Model, Value};
 
 /// Serializes the tests of one binary (RSS is per process).
 pub static LOCK: Mutex<()> = Mutex::new(());
@@ -30,6 +31,28 @@ pub struct Setup {
     pub inputs: Vec<(u32, f64)>,
     /// Real variables read after the steps.
     pub outputs: Vec<u32>,
+}
+
+impl Setup {
+    /// The setup of `fmu`: `inputs` set before every step, every Real
+    /// output read after the steps.
+    pub fn new<M: Model>(fmu: &Fmu<M>, inputs: Vec<(u32, f64)>) -> Self {
+        let outputs = M::info()
+            .variables
+            .iter()
+            .enumerate()
+            .filter(|(_, v)| {
+                v.causality == Causality::Output && matches!(v.value, Value::Real { .. })
+            })
+            .map(|(i, _)| i as u32 + 1)
+            .collect();
+        Self {
+            functions: fmu.functions(),
+            guid: fmu.guid(),
+            inputs,
+            outputs,
+        }
+    }
 }
 
 /// VmRSS of this process in KiB (from /proc/self/status).

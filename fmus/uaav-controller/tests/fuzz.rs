@@ -5,12 +5,7 @@
 //! `UAAV_FUZZ_CASES=20000` for a long run, `UAAV_FUZZ_SEED` for another
 //! seed; counts print with `--nocapture`.
 
-use fmi2_export::fmi2::fmi2Status_fmi2OK as OK;
-use fmi2_export_testing::blob_of;
-use fmi2_export_testing::driver::Slave;
-use fmi2_export_testing::fuzz::{
-    foreign_blob, BlobFuzzer, Fixture, SequenceFuzzer, Vars, Violation,
-};
+use fmi2_export_testing::fuzz::{foreign_blob, BlobFuzzer, Fixture, SequenceFuzzer, Violation};
 use fmi2_export_testing::Fmu;
 use uaav::interface::{APPLIED_TAU, STATE};
 use uaav::physics::plant::Plant;
@@ -43,12 +38,7 @@ fn fixture() -> Fixture {
         .map(|(n, v)| (vr(n), *v))
         .collect();
     inputs.extend(APPLIED_TAU.iter().zip(applied).map(|(n, v)| (vr(n), v)));
-    Fixture {
-        functions: &FMI2_FUNCTIONS,
-        guid: FMU.guid(),
-        vars: Vars::of::<UaavController>(),
-        scenario_inputs: inputs,
-    }
+    Fixture::new(&FMU, inputs)
 }
 
 fn sequences() -> SequenceFuzzer {
@@ -110,14 +100,7 @@ fn sequences_recover_with_reset() {
 
 fn blobs() -> BlobFuzzer {
     let fx = fixture();
-    let mut s = Slave::new(fx.functions, "source", &fx.guid, false).expect("instantiate");
-    assert_eq!(s.initialize(0.0, None), OK);
-    let (vrs, x): (Vec<u32>, Vec<f64>) = fx.scenario_inputs.iter().copied().unzip();
-    for k in 0..50 {
-        assert_eq!(s.set_real(&vrs, &x), OK);
-        assert_eq!(s.do_step(k as f64 * 1e-3, 1e-3), OK);
-    }
-    let sources = vec![("50 steps".to_string(), blob_of(&mut s))];
+    let sources = vec![("50 steps".to_string(), fx.stepped_blob(50, |_| {}))];
     let foreign = foreign_blob(
         "uaav_plant",
         "UaavPlant",

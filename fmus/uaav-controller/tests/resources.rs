@@ -3,10 +3,9 @@
 //! 20,000 instantiate/free cycles (also with FMU states left to
 //! fmi2FreeInstance), and 8 threads matching a serial run.
 
-use fmi2_export::{Causality, Value};
 use fmi2_export_testing::resources::{self, Setup};
 use fmi2_export_testing::Fmu;
-use uaav_controller::{UaavController, FMI2_FUNCTIONS, VARIABLES};
+use uaav_controller::{UaavController, FMI2_FUNCTIONS};
 
 const FMU: Fmu<UaavController> = Fmu::new(&FMI2_FUNCTIONS);
 
@@ -15,18 +14,7 @@ fn vr(name: &str) -> u32 {
 }
 
 fn setup() -> Setup {
-    let outputs = VARIABLES
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.causality == Causality::Output && matches!(v.value, Value::Real { .. }))
-        .map(|(i, _)| i as u32 + 1)
-        .collect();
-    Setup {
-        functions: &FMI2_FUNCTIONS,
-        guid: FMU.guid(),
-        inputs: inputs(),
-        outputs,
-    }
+    Setup::new(&FMU, inputs())
 }
 
 /// The default plant's initial state, slightly off the reference, as the

@@ -5,11 +5,8 @@
 //! run, `UAAV_FUZZ_SEED` for another seed; counts print with `--nocapture`.
 
 use fmi2_export::fmi2::fmi2Status_fmi2OK as OK;
-use fmi2_export_testing::blob_of;
 use fmi2_export_testing::driver::Slave;
-use fmi2_export_testing::fuzz::{
-    foreign_blob, BlobFuzzer, Fixture, SequenceFuzzer, Vars, Violation,
-};
+use fmi2_export_testing::fuzz::{foreign_blob, BlobFuzzer, Fixture, SequenceFuzzer, Violation};
 use fmi2_export_testing::Fmu;
 use uaav::interface::TAU;
 use uaav_plant::{UaavPlant, FMI2_FUNCTIONS};
@@ -28,12 +25,7 @@ fn vr(name: &str) -> u32 {
 fn fixture() -> Fixture {
     // Thrust and pitch moment as in tests/fmi.rs; the other channels zero.
     let tau = [300.0, 0.0, 0.0, 0.0, 2.0, 0.0];
-    Fixture {
-        functions: &FMI2_FUNCTIONS,
-        guid: FMU.guid(),
-        vars: Vars::of::<UaavPlant>(),
-        scenario_inputs: TAU.iter().zip(tau).map(|(n, x)| (vr(n), x)).collect(),
-    }
+    Fixture::new(&FMU, TAU.iter().zip(tau).map(|(n, x)| (vr(n), x)).collect())
 }
 
 fn sequences() -> SequenceFuzzer {
@@ -95,22 +87,15 @@ fn sequences_recover_with_reset() {
 
 fn blobs() -> BlobFuzzer {
     let fx = fixture();
-    let stepped = |waves: bool| {
-        let mut s = Slave::new(fx.functions, "source", &fx.guid, false).expect("instantiate");
-        if waves {
-            assert_eq!(s.set_boolean(&[vr("waves.enabled")], &[1]), OK);
-        }
-        assert_eq!(s.initialize(0.0, None), OK);
-        let (vrs, x): (Vec<u32>, Vec<f64>) = fx.scenario_inputs.iter().copied().unzip();
-        for k in 0..50 {
-            assert_eq!(s.set_real(&vrs, &x), OK);
-            assert_eq!(s.do_step(k as f64 * 1e-3, 1e-3), OK);
-        }
-        blob_of(&mut s)
+    let waves = |s: &mut Slave<'static>| {
+        assert_eq!(s.set_boolean(&[vr("waves.enabled")], &[1]), OK);
     };
     let sources = vec![
-        ("calm, 50 steps".to_string(), stepped(false)),
-        ("waves.enabled, 50 steps".to_string(), stepped(true)),
+        ("calm, 50 steps".to_string(), fx.stepped_blob(50, |_| {})),
+        (
+            "waves.enabled, 50 steps".to_string(),
+            fx.stepped_blob(50, waves),
+        ),
     ];
     let foreign = foreign_blob(
         "uaav_controller",
