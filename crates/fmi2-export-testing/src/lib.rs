@@ -266,3 +266,129 @@ macro_rules! fmu_tests {
 
 #[doc(hidden)]
 pub use fmi2_export as __fmi2_export;
+
+/// The resource tests of an FMU crate, as `#[test]` functions, for the
+/// [`resources::Setup`] that `$setup` evaluates to:
+///
+/// - `a_thousand_instances_alive_at_once`: 1,000 instances alive at once all
+///   step (each like an instance alone) and are all freed;
+/// - `instantiate_free_cycles_keep_rss_flat`: 20,000
+///   instantiate/initialize/step/free cycles keep RSS flat after a warm-up
+///   of 1,000;
+/// - `states_left_to_free_instance_keep_rss_flat`: the same cycles, each
+///   taking 1–3 FMU states it never frees (fmi2FreeInstance must);
+/// - `threads_match_a_serial_run`: 8 threads, each with its own instance,
+///   give the serial run's outputs bit for bit.
+#[macro_export]
+macro_rules! resource_tests {
+    ($setup:expr) => {
+        #[test]
+        fn a_thousand_instances_alive_at_once() {
+            $crate::resources::many_instances(&$setup, 1000, 5);
+        }
+
+        #[test]
+        fn instantiate_free_cycles_keep_rss_flat() {
+            $crate::resources::flat_rss(&$setup, "cycles", 20_000, 1_000, 3, false);
+        }
+
+        #[test]
+        fn states_left_to_free_instance_keep_rss_flat() {
+            $crate::resources::flat_rss(
+                &$setup,
+                "cycles with unfreed states",
+                20_000,
+                1_000,
+                3,
+                true,
+            );
+        }
+
+        #[test]
+        fn threads_match_a_serial_run() {
+            $crate::resources::threads_match_serial(&$setup, 8, 300);
+        }
+    };
+}
+
+/// The fuzz tests of an FMU crate, one `#[test]` per property so that each
+/// failing property shows on its own; labels start with `$label`:
+///
+/// - `sequences_return_valid_statuses`: every call of a random sequence
+///   returns one of the five fmi2Status values (and the process survives);
+/// - `sequences_finish_within_the_time_bounds`: no call takes longer than
+///   [`fuzz::call_bound`], no sequence longer than [`fuzz::sequence_bound`];
+/// - `sequences_never_return_non_finite_values_under_ok`: fmi2GetReal (and
+///   fmi2GetRealStatus) never return NaN or ±Inf under fmi2OK/fmi2Warning;
+/// - `sequences_log_a_reason_for_every_error`: every fmi2Error comes with a
+///   logged message;
+/// - `sequences_recover_with_reset`: after any sequence, fmi2Reset (unless
+///   Fatal) and a fixed scenario reproduce a fresh instance bit for bit;
+/// - `mutated_blobs_are_refused`: mutated blobs whose CRC is not recomputed
+///   are all refused with fmi2Error, and fmi2Reset then recovers;
+/// - `crc_fixed_blobs_never_give_non_finite_values`: mutated blobs with a
+///   recomputed CRC are refused or restore a state from which steps never
+///   give a non-finite value under fmi2OK.
+///
+/// `$sequences` and `$blobs` are expressions giving a
+/// [`fuzz::SequenceFuzzer`] and a [`fuzz::BlobFuzzer`]; the budgets are
+/// the bounded defaults ([`fuzz::budget`] lets `UAAV_FUZZ_CASES` override).
+#[macro_export]
+macro_rules! fuzz_tests {
+    (
+        label: $label:literal,
+        sequences: $sequences:expr, $n_sequences:expr,
+        blobs: $blobs:expr, $n_blobs:expr $(,)?
+    ) => {
+        #[test]
+        fn sequences_return_valid_statuses() {
+            $sequences.check(
+                concat!($label, " sequences: valid statuses"),
+                $crate::fuzz::Violation::InvalidStatus,
+                $n_sequences,
+            );
+        }
+
+        #[test]
+        fn sequences_finish_within_the_time_bounds() {
+            $sequences.check_time_bounds(concat!($label, " sequences: time bounds"), $n_sequences);
+        }
+
+        #[test]
+        fn sequences_never_return_non_finite_values_under_ok() {
+            $sequences.check(
+                concat!($label, " sequences: finite values"),
+                $crate::fuzz::Violation::NonFinite,
+                $n_sequences,
+            );
+        }
+
+        #[test]
+        fn sequences_log_a_reason_for_every_error() {
+            $sequences.check(
+                concat!($label, " sequences: errors logged"),
+                $crate::fuzz::Violation::SilentError,
+                $n_sequences,
+            );
+        }
+
+        #[test]
+        fn sequences_recover_with_reset() {
+            $sequences.check(
+                concat!($label, " sequences: recovery by fmi2Reset"),
+                $crate::fuzz::Violation::Recovery,
+                $n_sequences,
+            );
+        }
+
+        #[test]
+        fn mutated_blobs_are_refused() {
+            $blobs.check_refused(concat!($label, " blobs: refused without CRC fix"), $n_blobs);
+        }
+
+        #[test]
+        fn crc_fixed_blobs_never_give_non_finite_values() {
+            $blobs.check_accepted_are_finite(concat!($label, " blobs: CRC recomputed"), $n_blobs);
+        }
+    };
+}

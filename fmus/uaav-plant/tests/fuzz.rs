@@ -6,7 +6,7 @@
 
 use fmi2_export::fmi2::fmi2Status_fmi2OK as OK;
 use fmi2_export_testing::driver::Slave;
-use fmi2_export_testing::fuzz::{foreign_blob, BlobFuzzer, Fixture, SequenceFuzzer, Violation};
+use fmi2_export_testing::fuzz::{foreign_blob, BlobFuzzer, Fixture, SequenceFuzzer};
 use fmi2_export_testing::Fmu;
 use uaav::interface::TAU;
 use uaav_plant::{UaavPlant, FMI2_FUNCTIONS};
@@ -33,56 +33,6 @@ fn sequences() -> SequenceFuzzer {
         fx: fixture(),
         max_calls: 40,
     }
-}
-
-/// Every call of a random sequence returns one of the five fmi2Status values
-/// (and the process survives it: a crash ends the test binary).
-#[test]
-fn sequences_return_valid_statuses() {
-    sequences().check(
-        "plant sequences: valid statuses",
-        Violation::InvalidStatus,
-        SEQUENCES,
-    );
-}
-
-/// No call takes longer than 2 s (huge step sizes included), and no
-/// sequence (with the recovery scenario) longer than 10 s.
-#[test]
-fn sequences_finish_within_the_time_bounds() {
-    sequences().check_time_bounds("plant sequences: time bounds", SEQUENCES);
-}
-
-/// Whatever came before, fmi2GetReal (and fmi2GetRealStatus) never return
-/// NaN or ±Inf under fmi2OK or fmi2Warning.
-#[test]
-fn sequences_never_return_non_finite_values_under_ok() {
-    sequences().check(
-        "plant sequences: finite values",
-        Violation::NonFinite,
-        SEQUENCES,
-    );
-}
-
-/// Every fmi2Error of an instance comes with a logged message.
-#[test]
-fn sequences_log_a_reason_for_every_error() {
-    sequences().check(
-        "plant sequences: errors logged",
-        Violation::SilentError,
-        SEQUENCES,
-    );
-}
-
-/// After any sequence, fmi2Reset (unless the instance is Fatal) and a fixed
-/// scenario reproduce a fresh instance's outputs bit for bit.
-#[test]
-fn sequences_recover_with_reset() {
-    sequences().check(
-        "plant sequences: recovery by fmi2Reset",
-        Violation::Recovery,
-        SEQUENCES,
-    );
 }
 
 fn blobs() -> BlobFuzzer {
@@ -115,17 +65,8 @@ fn blobs() -> BlobFuzzer {
     }
 }
 
-/// Mutated blobs (bit flips, byte sets, f64 patches, truncation, extension,
-/// random bytes, UaavController's blob) whose CRC is not recomputed are all
-/// refused with fmi2Error, and fmi2Reset then recovers the instance.
-#[test]
-fn mutated_blobs_are_refused() {
-    blobs().check_refused("plant blobs: refused without CRC fix", BLOBS);
-}
-
-/// Mutated blobs with a recomputed CRC are refused or, if accepted, restore
-/// a state from which steps never give a non-finite value under fmi2OK.
-#[test]
-fn crc_fixed_blobs_never_give_non_finite_values() {
-    blobs().check_accepted_are_finite("plant blobs: CRC recomputed", BLOBS);
+fmi2_export_testing::fuzz_tests! {
+    label: "plant",
+    sequences: sequences(), SEQUENCES,
+    blobs: blobs(), BLOBS,
 }
