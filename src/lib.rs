@@ -5,7 +5,9 @@
 //!
 //! - [`physics`]: the 6-DOF plant and its disturbances (the `UaavPlant` FMU);
 //! - [`control`]: backstepping and disturbance observers (`UaavController`);
-//! - [`interface`]: the variable names that wire the two (docs/design.md §5);
+//! - [`interface`]: the FMI side both FMUs share: the variable names that
+//!   wire the two (docs/design.md §5) and the physics ↔ FMI mapping of the
+//!   parameters;
 //! - with the `cli` feature: [`master`] (co-simulation of an SSP package),
 //!   [`report`] (metrics and figures) and [`paper`] (the main job).
 

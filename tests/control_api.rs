@@ -1,6 +1,6 @@
 //! The controller's sampled interface, parameters and state handling (docs/design.md §4):
-//! direct feedthrough without side effects, commit semantics, validation with
-//! FMI-style field names, clone/serde, external reference, output limits.
+//! direct feedthrough without side effects, commit semantics, validation naming
+//! the Rust field path, clone/serde, external reference, output limits.
 use nalgebra::Vector6;
 use serde::{de::DeserializeOwned, Serialize};
 use uaav::control::{
@@ -100,26 +100,32 @@ fn clone_continues_identically() {
 fn validation_names_the_field() {
     type Mutation = Box<dyn Fn(&mut ControllerParams)>;
     let cases: Vec<(&str, Mutation)> = vec![
-        ("controller.k1", Box::new(|p| p.gains.k1 = -1.0)),
-        ("controller.k2", Box::new(|p| p.gains.k2 = 0.4)),
-        ("controller.k2", Box::new(|p| p.gains.k2 = f64::NAN)),
+        ("gains.k1", Box::new(|p| p.gains.k1 = -1.0)),
+        ("gains.k2", Box::new(|p| p.gains.k2 = 0.4)),
+        ("gains.k2", Box::new(|p| p.gains.k2 = f64::NAN)),
         ("observer.c", Box::new(|p| p.observer.c = 0.0)),
         ("filter.omega", Box::new(|p| p.filter.omega = f64::INFINITY)),
         ("filter.zeta", Box::new(|p| p.filter.zeta = -0.5)),
-        ("rollYaw.kpPhi", Box::new(|p| p.roll_yaw.kp_phi = -1.0)),
-        ("rollYaw.kdPsi", Box::new(|p| p.roll_yaw.kd_psi = f64::NAN)),
+        ("roll_yaw.kp_phi", Box::new(|p| p.roll_yaw.kp_phi = -1.0)),
         (
-            "limits.M",
+            "roll_yaw.kd_psi",
+            Box::new(|p| p.roll_yaw.kd_psi = f64::NAN),
+        ),
+        (
+            "limits.max[4]",
             Box::new(|p| {
                 p.limits.enabled = true;
                 p.limits.max[4] = 0.0
             }),
         ),
         (
-            "reference.thetaD",
+            "reference.theta_d",
             Box::new(|p| p.reference.theta_d = f64::NAN),
         ),
-        ("vehicle.mass", Box::new(|p| p.nominal.vehicle.mass = -3.0)),
+        (
+            "nominal.vehicle.mass",
+            Box::new(|p| p.nominal.vehicle.mass = -3.0),
+        ),
     ];
     for (field, f) in cases {
         let mut p = ControllerParams::default();
@@ -129,16 +135,8 @@ fn validation_names_the_field() {
         assert!(Controller::new(p).is_err());
     }
     assert!(ControllerParams::default().validate().is_ok());
-    assert_eq!(
-        ControllerParams::observer_order_from_code(3)
-            .unwrap_err()
-            .field,
-        "observer.order"
-    );
-    assert_eq!(
-        ControllerParams::observer_order_from_code(2).unwrap(),
-        ObserverOrder::Second
-    );
+    assert_eq!(ObserverOrder::from_code(3), None);
+    assert_eq!(ObserverOrder::from_code(2), Some(ObserverOrder::Second));
 }
 
 #[test]

@@ -1,5 +1,5 @@
-//! Parameter validation (docs/design.md §5: invalid values rejected with the field name)
-//! and serde round trip.
+//! Parameter validation (docs/design.md §5: invalid values rejected with the field
+//! name, here the Rust field path of `ParamError::field`) and serde round trip.
 use uaav::physics::{Plant, PlantParams};
 
 #[test]
@@ -15,7 +15,7 @@ fn default_validates() {
     Plant::new(p).unwrap();
 }
 
-fn rejected(f: impl FnOnce(&mut PlantParams)) -> &'static str {
+fn rejected(f: impl FnOnce(&mut PlantParams)) -> String {
     let mut p = PlantParams::default();
     f(&mut p);
     let e = p.validate().expect_err("should be rejected");
@@ -29,16 +29,20 @@ fn invalid_values_rejected_with_field_name() {
     assert_eq!(rejected(|p| p.vehicle.mass = -1.0), "vehicle.mass");
     assert_eq!(rejected(|p| p.vehicle.mass = f64::NAN), "vehicle.mass");
     assert_eq!(rejected(|p| p.vehicle.radius = 0.0), "vehicle.radius");
-    assert_eq!(rejected(|p| p.vehicle.l_u = f64::NAN), "vehicle.lu");
-    assert_eq!(rejected(|p| p.vehicle.i_y = f64::INFINITY), "vehicle.Iy");
-    assert_eq!(rejected(|p| p.vehicle.z_g = f64::NAN), "vehicle.zG");
+    assert_eq!(rejected(|p| p.vehicle.l_u = f64::NAN), "vehicle.l_u");
+    assert_eq!(rejected(|p| p.vehicle.i_y = f64::INFINITY), "vehicle.i_y");
+    assert_eq!(rejected(|p| p.vehicle.z_g = f64::NAN), "vehicle.z_g");
     assert_eq!(
         rejected(|p| p.vehicle.cd_crossflow = -0.1),
-        "vehicle.cdCrossflow"
+        "vehicle.cd_crossflow"
+    );
+    assert_eq!(
+        rejected(|p| p.vehicle.linear_damping_water[2] = -1.0),
+        "vehicle.linear_damping_water[2]"
     );
     assert_eq!(
         rejected(|p| p.environment.rho_water = 0.0),
-        "environment.rhoWater"
+        "environment.rho_water"
     );
     assert_eq!(
         rejected(|p| p.environment.gravity = f64::NAN),
@@ -46,22 +50,22 @@ fn invalid_values_rejected_with_field_name() {
     );
     assert_eq!(
         rejected(|p| p.numerics.hull_slices = 0),
-        "numerics.hullSlices"
+        "numerics.hull_slices"
     );
     assert_eq!(rejected(|p| p.numerics.rtol = 0.0), "numerics.rtol");
-    assert_eq!(
-        rejected(|p| p.initial.eta[4] = f64::NAN),
-        "initial.eta.theta"
-    );
-    assert_eq!(rejected(|p| p.initial.nu[0] = f64::NAN), "initial.nu.u");
+    assert_eq!(rejected(|p| p.initial.eta[4] = f64::NAN), "initial.eta[4]");
+    assert_eq!(rejected(|p| p.initial.nu[0] = f64::NAN), "initial.nu[0]");
     assert_eq!(
         rejected(|p| p.synthetic.scale = f64::NAN),
         "synthetic.scale"
     );
     assert_eq!(rejected(|p| p.waves.omega = -1.0), "waves.omega");
-    assert_eq!(rejected(|p| p.wind.velocity.x = f64::NAN), "wind.velocity");
+    assert_eq!(
+        rejected(|p| p.wind.velocity.x = f64::NAN),
+        "wind.velocity[0]"
+    );
     // Products of inertia that make M_RB indefinite.
-    assert_eq!(rejected(|p| p.vehicle.i_xy = 10.0), "vehicle.Ix");
+    assert_eq!(rejected(|p| p.vehicle.i_xy = 10.0), "vehicle.i_x");
 }
 
 #[test]

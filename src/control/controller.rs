@@ -1,21 +1,21 @@
 //! The sampled controller: reference, backstepping, observer, command filter
 //! and the roll/yaw regulator put together (docs/design.md §4).
 //!
-//! Sampling contract (what an FMU wrapper or a master does; docs/controller.md
-//! section 4 derives it for both orders of exchange):
+//! Sampling contract (what a co-simulation wrapper or a caller does;
+//! docs/controller.md section 4 derives it for both orders of exchange):
 //! - [`Controller::output`] computes τ and the other outputs algebraically
 //!   at time `t` from the inputs given and from the state committed at the
 //!   previous sample. It does not change the controller, so calling it again
 //!   with the same inputs gives the same τ.
 //! - [`Controller::commit`] accepts the sample at `t`: it computes the same
 //!   output and stores it, with the observer and command-filter states it
-//!   implies. Call it once per communication point (in an FMU: at the start
-//!   of `fmi2DoStep`).
+//!   implies. Call it once per communication point, at the start of the
+//!   step that leaves it.
 //! - The [`Sample`] argument says what the inputs are. [`Sample::Measured`]:
 //!   a new measurement of the plant at `t`; the observer folds in the
 //!   velocity increment since the committed sample, minus the acceleration
 //!   that the τ the plant really held over that step explains (`applied`,
-//!   the plant's `appliedTau.*`; `None` assumes the controller's own
+//!   as the plant reports it; `None` assumes the controller's own
 //!   committed τ, which is what the plant holds under Gauss–Seidel
 //!   exchange). [`Sample::Held`]: no new measurement (the outputs at
 //!   t_k + h after a step, before the master sets new inputs): nothing is
@@ -33,11 +33,12 @@ use super::backstepping::{
 use super::filter::{CommandFilterParams, CommandFilterState};
 use super::model::{f1, Nominal4, NominalDynamics};
 use super::nominal::NominalModel;
-use super::observer::{measure, EstimateLevel, ObserverOrder, ObserverParams, ObserverState};
+use super::observer::{measure, EstimateLevel, ObserverParams, ObserverState};
 use super::reference::{Reference, ReferenceParams, ReferenceSample};
+use crate::physics::params::{each, finite, non_negative, not_nan, positive};
 use crate::physics::{ParamError, PlantParams, State};
 
-/// How α̇₁ is obtained (FMI parameter `controller.alphaDotMode`).
+/// How α̇₁ is obtained.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 pub enum AlphaDotMode {
     /// 0: analytic derivative of α₁ along the model (eq 21).
@@ -48,7 +49,7 @@ pub enum AlphaDotMode {
 }
 
 impl AlphaDotMode {
-    /// FMI integer code: 0 analytic, 1 command filter.
+    /// Integer code: 0 analytic, 1 command filter.
     pub fn code(self) -> i32 {
         match self {
             AlphaDotMode::Analytic => 0,
@@ -66,8 +67,7 @@ impl AlphaDotMode {
     }
 }
 
-/// Backstepping gains k₁, k₂ of eq 17 and 21 (FMI `controller.k1`,
-/// `controller.k2`), 1/s. Paper: k₁ = k₂ = 10.
+/// Backstepping gains k₁, k₂ of eq 17 and 21, 1/s. Paper: k₁ = k₂ = 10.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Gains {
     /// k₁ of α₁ = f₁⁻¹(−k₁e₁ + ẋ₁d) (eq 17).
@@ -83,8 +83,7 @@ impl Default for Gains {
 }
 
 /// Gains of the roll/yaw PD regulator [`roll_yaw_pd`] (documented extension;
-/// the 4-DOF design of eq 14 assumes φ = ψ = 0). FMI names `rollYaw.kpPhi`, `rollYaw.kdPhi`,
-/// `rollYaw.kpPsi`, `rollYaw.kdPsi`.
+/// the 4-DOF design of eq 14 assumes φ = ψ = 0).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RollYawParams {
     /// k_p,φ, N·m/rad.
@@ -134,8 +133,7 @@ pub fn roll_yaw_pd(g: &RollYawParams, x: &State) -> (f64, f64) {
     (k, n)
 }
 
-/// Optional symmetric output limits |τ_i| ≤ max_i (FMI `limits.enabled`,
-/// `limits.X` … `limits.N`). Default off.
+/// Optional symmetric output limits |τ_i| ≤ max_i. Default off.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct OutputLimits {
     /// Switch.
@@ -153,115 +151,68 @@ impl Default for OutputLimits {
     }
 }
 
-/// FMI names of the six limits.
-const LIMIT_NAMES: [&str; 6] = [
-    "limits.X", "limits.Y", "limits.Z", "limits.K", "limits.M", "limits.N",
-];
-
 /// Every parameter of the controller. `Default` is the paper's controller
 /// (k₁ = k₂ = 10, c = 50, first-order NDO, analytic α̇₁, eq 31 with
 /// θ_d = 0.698 rad) on a nominal model equal to the default plant.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 pub struct ControllerParams {
-    /// k₁, k₂ (`controller.k1`, `controller.k2`).
+    /// k₁, k₂.
     pub gains: Gains,
-    /// α̇₁ mode (`controller.alphaDotMode`).
+    /// α̇₁ mode.
     pub alpha_dot: AlphaDotMode,
-    /// Command filter (`filter.omega`, `filter.zeta`), used in command-filter mode.
+    /// Command filter, used in command-filter mode.
     pub filter: CommandFilterParams,
-    /// Disturbance observer (`observer.c`, `observer.order`, `observer.level`).
+    /// Disturbance observer.
     pub observer: ObserverParams,
-    /// Roll/yaw PD (`rollYaw.*`).
+    /// Roll/yaw PD.
     pub roll_yaw: RollYawParams,
-    /// Output limits (`limits.*`).
+    /// Output limits.
     pub limits: OutputLimits,
-    /// Reference (`reference.mode`, `reference.thetaD`).
+    /// Reference.
     pub reference: ReferenceParams,
     /// Parameters of the nominal model (the plant's parameter set; its wind,
     /// waves and synthetic load are ignored: the nominal model is calm
-    /// water). Validated by [`PlantParams::validate`]; its field names are
-    /// those of the plant (a wrapper exposing them as `nominal.*` adds the
-    /// prefix).
+    /// water). Validated by [`PlantParams::validate`]; its errors are named
+    /// `nominal.` followed by the plant's field path
+    /// (`nominal.vehicle.mass`).
     pub nominal: PlantParams,
-}
-
-fn perr(field: &'static str, message: String) -> ParamError {
-    ParamError { field, message }
-}
-
-fn check_finite(field: &'static str, v: f64) -> Result<(), ParamError> {
-    if v.is_finite() {
-        Ok(())
-    } else {
-        Err(perr(field, format!("must be finite, got {v}")))
-    }
-}
-
-fn check_positive(field: &'static str, v: f64) -> Result<(), ParamError> {
-    check_finite(field, v)?;
-    if v > 0.0 {
-        Ok(())
-    } else {
-        Err(perr(field, format!("must be > 0, got {v}")))
-    }
-}
-
-fn check_non_negative(field: &'static str, v: f64) -> Result<(), ParamError> {
-    check_finite(field, v)?;
-    if v >= 0.0 {
-        Ok(())
-    } else {
-        Err(perr(field, format!("must be >= 0, got {v}")))
-    }
 }
 
 impl ControllerParams {
     /// Check every field: positive finite gains (k₂ > ½ so that
     /// K̃ = min(2k₁, 2k₂ − 1) of eq 29 is positive), c > 0, filter ω_n > 0 and
-    /// ζ > 0, non-negative PD gains, positive limits when enabled, a finite
-    /// θ_d, and the nominal plant parameters.
+    /// ζ > 0, non-negative PD gains, positive limits when enabled (not NaN
+    /// when disabled), a finite θ_d, and the nominal plant parameters. The
+    /// error names the first value refused by its field path
+    /// ([`ParamError`]): `gains.k2`, `limits.max[4]`, `nominal.vehicle.mass`.
     pub fn validate(&self) -> Result<(), ParamError> {
-        check_positive("controller.k1", self.gains.k1)?;
-        check_positive("controller.k2", self.gains.k2)?;
+        positive("gains.k1", self.gains.k1)?;
+        positive("gains.k2", self.gains.k2)?;
         if self.gains.k2 <= 0.5 {
-            return Err(perr(
-                "controller.k2",
+            return Err(ParamError::new(
+                "gains.k2",
                 format!(
                     "must be > 0.5 (K̃ = min(2k1, 2k2 - 1) of eq 29 must be positive), got {}",
                     self.gains.k2
                 ),
             ));
         }
-        check_positive("observer.c", self.observer.c)?;
-        check_positive("filter.omega", self.filter.omega)?;
-        check_positive("filter.zeta", self.filter.zeta)?;
-        check_non_negative("rollYaw.kpPhi", self.roll_yaw.kp_phi)?;
-        check_non_negative("rollYaw.kdPhi", self.roll_yaw.kd_phi)?;
-        check_non_negative("rollYaw.kpPsi", self.roll_yaw.kp_psi)?;
-        check_non_negative("rollYaw.kdPsi", self.roll_yaw.kd_psi)?;
-        if self.limits.enabled {
-            for (i, name) in LIMIT_NAMES.iter().enumerate() {
-                check_positive(name, self.limits.max[i])?;
-            }
+        positive("observer.c", self.observer.c)?;
+        positive("filter.omega", self.filter.omega)?;
+        positive("filter.zeta", self.filter.zeta)?;
+        non_negative("roll_yaw.kp_phi", self.roll_yaw.kp_phi)?;
+        non_negative("roll_yaw.kd_phi", self.roll_yaw.kd_phi)?;
+        non_negative("roll_yaw.kp_psi", self.roll_yaw.kp_psi)?;
+        non_negative("roll_yaw.kd_psi", self.roll_yaw.kd_psi)?;
+        // Limits switched off are not used; only a NaN among them is refused.
+        let limit = if self.limits.enabled {
+            positive
         } else {
-            for (i, name) in LIMIT_NAMES.iter().enumerate() {
-                if self.limits.max[i].is_nan() {
-                    return Err(perr(name, "must not be NaN".to_string()));
-                }
-            }
-        }
-        check_finite("reference.thetaD", self.reference.theta_d)?;
-        self.nominal.validate()
-    }
-
-    /// Check an FMI integer code of `observer.order` (0, 1 or 2).
-    pub fn observer_order_from_code(code: i32) -> Result<ObserverOrder, ParamError> {
-        ObserverOrder::from_code(code).ok_or_else(|| {
-            perr(
-                "observer.order",
-                format!("must be 0 (off), 1 (paper's NDO) or 2 (extended state), got {code}"),
-            )
-        })
+            not_nan
+        };
+        each(limit, "limits.max", self.limits.max.as_slice())?;
+        finite("reference.theta_d", self.reference.theta_d)?;
+        self.nominal.validate().map_err(|e| e.within("nominal"))
     }
 }
 
@@ -332,7 +283,7 @@ impl std::error::Error for ControlError {}
 pub enum Sample {
     /// A new measurement of the plant state at `t`. `applied` is the τ
     /// = [X Y Z K M N] that the plant held over the step that ended at `t`
-    /// (its `appliedTau.*` outputs); `None` takes the controller's own
+    /// (as the plant reports it); `None` takes the controller's own
     /// committed τ, which the plant holds under Gauss–Seidel exchange
     /// ([`Sample::GAUSS_SEIDEL`]).
     Measured {
@@ -459,7 +410,7 @@ impl Controller<NominalModel> {
     /// water). Fails on invalid parameters, naming the field.
     pub fn new(params: ControllerParams) -> Result<Self, ParamError> {
         params.validate()?;
-        let model = NominalModel::new(&params.nominal)?;
+        let model = NominalModel::new(&params.nominal).map_err(|e| e.within("nominal"))?;
         Ok(Self::assemble(params, model))
     }
 }

@@ -17,7 +17,7 @@ use serde::{Deserialize, Serialize};
 
 use super::model::f1;
 
-/// Command-filter parameters (FMI names `filter.omega`, `filter.zeta`).
+/// Command-filter parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct CommandFilterParams {
     /// Natural frequency ω_n, rad/s.

@@ -5,6 +5,13 @@
 //! default), sampled and warm-started, and a roll/yaw PD regulator. See docs/controller.md.
 #![deny(missing_docs)]
 //!
+//! What lives here is the control law and its sampling contract
+//! ([`Controller`]), on plain Rust parameter structs. Nothing here knows FMI
+//! (no FMI types, no FMI variable names: a rejected parameter is named by
+//! its Rust field path, see [`ParamError`](crate::physics::ParamError)),
+//! does I/O or runs a co-simulation master; the `UaavController` FMU wraps
+//! it, with the FMI names of [`crate::interface`].
+//!
 //! - [`reference`](mod@reference): eq 31 (heights → NED) or an external reference.
 //! - [`model`]: f₁ of eq 14, the [`NominalDynamics`] trait (f₂, B, M₄).
 //! - [`nominal`]: [`NominalModel`], the plant physics in calm water.

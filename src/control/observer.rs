@@ -55,7 +55,7 @@
 use nalgebra::Vector4;
 use serde::{Deserialize, Serialize};
 
-/// Observer order (FMI parameter `observer.order`).
+/// Observer order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 pub enum ObserverOrder {
     /// 0: no observer, d̂ = 0.
@@ -68,7 +68,7 @@ pub enum ObserverOrder {
 }
 
 impl ObserverOrder {
-    /// FMI integer code (0, 1, 2).
+    /// Integer code: 0 off, 1 first order, 2 second order.
     pub fn code(self) -> i32 {
         match self {
             ObserverOrder::Off => 0,
@@ -88,7 +88,7 @@ impl ObserverOrder {
     }
 }
 
-/// What the observer filters (FMI parameter `observer.level`).
+/// What the observer filters.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 pub enum EstimateLevel {
     /// 0: the disturbance acceleration d_a of eq 14 (the paper's NDO with
@@ -105,7 +105,7 @@ pub enum EstimateLevel {
 }
 
 impl EstimateLevel {
-    /// FMI integer code: 0 acceleration, 1 force.
+    /// Integer code: 0 acceleration, 1 force.
     pub fn code(self) -> i32 {
         match self {
             EstimateLevel::Acceleration => 0,
@@ -123,8 +123,7 @@ impl EstimateLevel {
     }
 }
 
-/// Observer parameters (FMI names `observer.c`, `observer.order`,
-/// `observer.level`).
+/// Observer parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ObserverParams {
     /// Bandwidth c of eq 25 (p = c·x₂, L = c·I), 1/s. Paper: 50.

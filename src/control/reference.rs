@@ -71,7 +71,7 @@ fn sum_of_sines(terms: &[Sine], t: f64) -> (f64, f64, f64) {
     (v, dv, ddv)
 }
 
-/// Which reference the controller tracks (FMI parameter `reference.mode`).
+/// Which reference the controller tracks.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 pub enum ReferenceMode {
     /// eq 31 built in, heights converted to NED (z_d = −h_d), y_d = 0,
@@ -83,7 +83,7 @@ pub enum ReferenceMode {
 }
 
 impl ReferenceMode {
-    /// FMI integer code: 0 = built in (eq 31), 1 = external.
+    /// Integer code: 0 = built in (eq 31), 1 = external.
     pub fn code(self) -> i32 {
         match self {
             ReferenceMode::BuiltIn => 0,
@@ -101,7 +101,7 @@ impl ReferenceMode {
     }
 }
 
-/// Parameters of the reference (FMI names `reference.mode`, `reference.thetaD`).
+/// Parameters of the reference.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ReferenceParams {
     /// Built-in eq 31 or external.
@@ -222,7 +222,7 @@ mod tests {
         assert_eq!(b.sample(0.7, &ext), Reference::eq31(0.7, 0.698));
     }
 
-    /// README (`vehicle.lu` rationale): the nose top edge reaches the surface
+    /// README (rationale of l_u): the nose top edge reaches the surface
     /// at h_d(0.9 s) = −1.2013 m (NED z_d = +1.2013 m).
     #[test]
     fn h_d_at_0_9_s_is_minus_1_2013_m() {
@@ -231,7 +231,7 @@ mod tests {
         assert!((h + 1.2013).abs() < 1e-4, "h_d(0.9) = {h}");
     }
 
-    /// README (`vehicle.ld` rationale): the tail lower edge leaves the surface
+    /// README (rationale of l_d): the tail lower edge leaves the surface
     /// at h_d(1.8 s) = 0.4809 m (NED z_d = −0.4809 m).
     #[test]
     fn h_d_at_1_8_s_is_0_4809_m() {

@@ -658,7 +658,7 @@ pub fn hydro_state(
 mod tests {
     use super::*;
 
-    /// README (`vehicle.wingLiftScale`): lift slope 2πAR/(AR+2) = 4.71 /rad at
+    /// README (rationale of the wing lift scale): lift slope 2πAR/(AR+2) = 4.71 /rad at
     /// the default aspect ratio 6 (span 1.2 m / chord 0.2 m); exactly 3π/2.
     #[test]
     fn lift_curve_slope_at_aspect_ratio_6_is_4_71_per_rad() {

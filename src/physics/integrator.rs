@@ -3,9 +3,9 @@
 //!
 //! Hand-written rather than taken from a crate: general-purpose ODE crates
 //! (`ode_solvers`, ...) store the whole trajectory in `Vec`s and allocate on
-//! every call, and do not end a call exactly on a given time; inside
-//! `fmi2DoStep` we need a stateless, allocation-free step from t to exactly
-//! t + h with the state on the stack. The method is the classic
+//! every call, and do not end a call exactly on a given time; a
+//! co-simulation step needs a stateless, allocation-free step from t to
+//! exactly t + h with the state on the stack. The method is the classic
 //! Dormand & Prince (1980) pair (Hairer, Nørsett & Wanner, "Solving ODEs I",
 //! table 5.2): 7 stages, the last one reused as the first of the next step
 //! (FSAL), 5th-order solution propagated, 4th-order embedded error estimate.

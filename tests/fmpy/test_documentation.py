@@ -184,6 +184,6 @@ def test_platform_statement_matches_the_packed_binary(identifier):
     # The page states the glibc fmu-build links against, and the binary
     # needs no newer one.
     assert stated.group(1) == shipped_glibc(), \
-        "fmu-build links against another glibc: update PLATFORMS_HTML in src/interface.rs"
+        "fmu-build links against another glibc: update PLATFORMS_HTML in src/interface/mod.rs"
     assert max(glibc_versions(identifier)) <= tuple(int(p) for p in stated.group(1).split(".")), \
         "the binary needs a newer glibc than its page states"

@@ -159,15 +159,15 @@ impl UaavController {
     }
 }
 
-/// A parameter error as a model error naming the FMI variable: the nominal
-/// model's fields are declared with the prefix `nominal.`.
+/// A parameter error as a model error naming the FMI variable of the
+/// field at fault ([`FIELD_NAMES`]). A field without a row (none that
+/// [`ControllerParams::validate`] reports for a value the FMU can set: the
+/// tests check it) is still an error, named by its field path.
 fn model_error(e: ParamError) -> ModelError {
-    let name = VARIABLES
-        .iter()
-        .map(|v| v.name)
-        .find(|n| *n == e.field || n.strip_prefix("nominal.") == Some(e.field))
-        .unwrap_or(e.field);
-    ModelError::variable(name, e.message)
+    match uaav::interface::declaration::fmi_name(FIELD_NAMES, &e.field) {
+        Some(name) => ModelError::variable(name, e.message),
+        None => ModelError::new(e.to_string()),
+    }
 }
 
 impl Model for UaavController {
@@ -317,9 +317,18 @@ type Var = Variable<UaavController>;
 
 /// Builds [`VARIABLES`]: the interface of docs/design.md §5, the controller's own
 /// parameters (`$own`) and the nominal model's vehicle parameters
-/// ([`uaav::vehicle_parameters!`], prefixed `nominal.`).
+/// ([`uaav::vehicle_parameters!`], prefixed `nominal.`); and from the same
+/// entries [`FIELD_NAMES`].
 macro_rules! declare_variables {
     ([$($own:tt),* $(,)?], [$($shared:tt),* $(,)?]) => {
+        /// The FMI name of every parameter declared from a list, by its
+        /// field path in [`ControllerParams`] (what [`ParamError::field`]
+        /// names): the nominal plant's under `nominal.`.
+        static FIELD_NAMES: &[(&str, &str)] = &[
+            $(uaav::parameter_field!("", "", $own),)*
+            $(uaav::parameter_field!("nominal.", "nominal.", $shared),)*
+        ];
+
         /// Every variable of UaavController, in value-reference order (vr = index + 1).
         pub static VARIABLES: &[Variable<UaavController>] = &[
             // --- control outputs (direct feedthrough) ---------------------
@@ -435,3 +444,103 @@ static INFO: ModelInfo<UaavController> = ModelInfo {
     )],
     variables: VARIABLES,
 };
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fmi2_export::Causality;
+
+    /// The enumeration parameters, declared outside the lists: their
+    /// setters store valid codes only, so validation never refuses them.
+    const ENUMERATIONS: [&str; 4] = [
+        "observer.order",
+        "observer.level",
+        "controller.alphaDotMode",
+        "reference.mode",
+    ];
+
+    /// The variable `name`, which must be declared.
+    fn declared(name: &str) -> &'static Variable<UaavController> {
+        VARIABLES
+            .iter()
+            .find(|v| v.name == name)
+            .unwrap_or_else(|| panic!("{name} is not declared"))
+    }
+
+    /// The name of the variable that validation refuses `m` for.
+    fn refused(m: &UaavController) -> &'static str {
+        let e = m.validate().expect_err("should be refused");
+        e.variable
+            .unwrap_or_else(|| panic!("no variable named: {e}"))
+    }
+
+    #[test]
+    fn every_parameter_but_the_enumerations_has_one_row_of_the_field_table() {
+        for v in VARIABLES
+            .iter()
+            .filter(|v| v.causality == Causality::Parameter)
+        {
+            let rows = FIELD_NAMES.iter().filter(|(_, n)| *n == v.name).count();
+            let expected = usize::from(!ENUMERATIONS.contains(&v.name));
+            assert_eq!(rows, expected, "{}", v.name);
+        }
+        for (i, (field, name)) in FIELD_NAMES.iter().enumerate() {
+            assert_eq!(declared(name).causality, Causality::Parameter, "{name}");
+            assert!(
+                FIELD_NAMES[..i].iter().all(|(f, _)| f != field),
+                "{field} twice"
+            );
+        }
+        // The paths are spelt as ParamError spells them, indices and the
+        // nominal plant's prefix included.
+        assert!(FIELD_NAMES.contains(&("limits.max[4]", "limits.M")));
+        assert!(FIELD_NAMES.contains(&(
+            "nominal.vehicle.linear_damping_air[5]",
+            "nominal.vehicle.linearDampingAir.r"
+        )));
+    }
+
+    /// Each Real or Integer parameter made invalid on its own (bypassing
+    /// the layer's range check) is refused naming that very variable: the
+    /// field path validation reports for it has its row in the table.
+    #[test]
+    fn a_parameter_made_invalid_is_refused_under_its_own_name() {
+        let mut checked = 0;
+        for &(field, name) in FIELD_NAMES {
+            let mut m = UaavController::default();
+            match declared(name).value {
+                Value::Real { set: Some(set), .. } => set(&mut m, f64::NAN),
+                Value::Integer { set: Some(set), .. } => set(&mut m, 0),
+                // Either value of a switch is valid.
+                Value::Boolean { .. } => continue,
+                _ => panic!("{name} ({field}): not a settable Real, Integer or Boolean"),
+            }
+            assert_eq!(refused(&m), name, "{field}");
+            checked += 1;
+        }
+        assert!(checked >= 40, "only {checked} parameters checked");
+    }
+
+    /// The checks that are not about a single value name the field they
+    /// are stated on.
+    #[test]
+    fn checks_of_several_values_name_a_declared_variable() {
+        type Mutation = fn(&mut ControllerParams);
+        let cases: [(&str, Mutation); 3] = [
+            // K̃ = min(2k1, 2k2 - 1) of eq 29 not positive.
+            ("controller.k2", |p| p.gains.k2 = 0.4),
+            // An enabled limit of zero.
+            ("limits.M", |p| {
+                p.limits.enabled = true;
+                p.limits.max[4] = 0.0;
+            }),
+            // The nominal plant's M_RB of eq 4 not positive definite.
+            ("nominal.vehicle.Ix", |p| p.nominal.vehicle.i_xy = 10.0),
+        ];
+        for (name, f) in cases {
+            let mut m = UaavController::default();
+            f(&mut m.params);
+            assert_eq!(refused(&m), name);
+        }
+    }
+}

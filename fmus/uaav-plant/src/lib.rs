@@ -78,8 +78,15 @@ impl UaavPlant {
     }
 }
 
+/// A parameter error as a model error naming the FMI variable of the
+/// field at fault ([`FIELD_NAMES`]). A field without a row (none that
+/// [`PlantParams::validate`] reports: the tests check it) is still an
+/// error, named by its field path.
 fn model_error(e: ParamError) -> ModelError {
-    ModelError::variable(e.field, e.message)
+    match uaav::interface::declaration::fmi_name(FIELD_NAMES, &e.field) {
+        Some(name) => ModelError::variable(name, e.message),
+        None => ModelError::new(e.to_string()),
+    }
 }
 
 impl Model for UaavPlant {
@@ -252,9 +259,17 @@ pub fn documentation_html() -> String {
 type Var = Variable<UaavPlant>;
 
 /// Builds [`VARIABLES`]: the interface of docs/design.md §5, then the shared vehicle
-/// parameters ([`uaav::vehicle_parameters!`]) and the plant's own (`$own`).
+/// parameters ([`uaav::vehicle_parameters!`]) and the plant's own (`$own`);
+/// and from the same entries [`FIELD_NAMES`].
 macro_rules! declare_variables {
     ([$($own:tt),* $(,)?], [$($shared:tt),* $(,)?]) => {
+        /// The FMI name of every parameter declared from a list, by its
+        /// field path in [`PlantParams`] (what [`ParamError::field`] names).
+        static FIELD_NAMES: &[(&str, &str)] = &[
+            $(uaav::parameter_field!("", "", $shared),)*
+            $(uaav::parameter_field!("", "", $own),)*
+        ];
+
         /// Every variable of UaavPlant, in value-reference order (vr = index + 1).
         pub static VARIABLES: &[Variable<UaavPlant>] = &[
         // --- interface of docs/design.md §5: outputs -------------------------------------
@@ -363,3 +378,91 @@ static INFO: ModelInfo<UaavPlant> = ModelInfo {
     log_categories: &[],
     variables: VARIABLES,
 };
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fmi2_export::Causality;
+
+    /// The variable `name`, which must be declared.
+    fn declared(name: &str) -> &'static Variable<UaavPlant> {
+        VARIABLES
+            .iter()
+            .find(|v| v.name == name)
+            .unwrap_or_else(|| panic!("{name} is not declared"))
+    }
+
+    /// The name of the variable that validation refuses `m` for.
+    fn refused(m: &UaavPlant) -> &'static str {
+        let e = m.validate().expect_err("should be refused");
+        e.variable
+            .unwrap_or_else(|| panic!("no variable named: {e}"))
+    }
+
+    #[test]
+    fn every_parameter_has_one_row_of_the_field_table() {
+        for v in VARIABLES
+            .iter()
+            .filter(|v| v.causality == Causality::Parameter)
+        {
+            let rows = FIELD_NAMES.iter().filter(|(_, n)| *n == v.name).count();
+            assert_eq!(rows, 1, "{}", v.name);
+        }
+        for (i, (field, name)) in FIELD_NAMES.iter().enumerate() {
+            assert_eq!(declared(name).causality, Causality::Parameter, "{name}");
+            assert!(
+                FIELD_NAMES[..i].iter().all(|(f, _)| f != field),
+                "{field} twice"
+            );
+        }
+        // The paths are spelt as ParamError spells them, indices included.
+        assert!(FIELD_NAMES.contains(&(
+            "vehicle.linear_damping_water[2]",
+            "vehicle.linearDampingWater.w"
+        )));
+        assert!(FIELD_NAMES.contains(&("initial.eta[3]", "initial.eta.phi")));
+    }
+
+    /// Each Real or Integer parameter made invalid on its own (bypassing
+    /// the layer's range check) is refused naming that very variable: the
+    /// field path validation reports for it has its row in the table.
+    #[test]
+    fn a_parameter_made_invalid_is_refused_under_its_own_name() {
+        let mut checked = 0;
+        for &(field, name) in FIELD_NAMES {
+            let mut m = UaavPlant::default();
+            match declared(name).value {
+                Value::Real { set: Some(set), .. } => set(&mut m, f64::NAN),
+                Value::Integer { set: Some(set), .. } => set(&mut m, 0),
+                // Either value of a switch is valid.
+                Value::Boolean { .. } => continue,
+                _ => panic!("{name} ({field}): not a settable Real, Integer or Boolean"),
+            }
+            assert_eq!(refused(&m), name, "{field}");
+            checked += 1;
+        }
+        assert!(checked >= 40, "only {checked} parameters checked");
+    }
+
+    /// The checks that are not about a single value name the field they
+    /// are stated on.
+    #[test]
+    fn checks_of_several_values_name_a_declared_variable() {
+        type Mutation = fn(&mut PlantParams);
+        let cases: [(&str, Mutation); 3] = [
+            // M_RB of eq 4 not positive definite.
+            ("vehicle.Ix", |p| p.vehicle.i_xy = 10.0),
+            // Roll at 90°, where T of eq 2 is singular.
+            ("initial.eta.phi", |p| {
+                p.initial.eta[3] = std::f64::consts::FRAC_PI_2
+            }),
+            // A wing (span > 2R) of zero chord.
+            ("vehicle.wingChord", |p| p.vehicle.wing_chord = 0.0),
+        ];
+        for (name, f) in cases {
+            let mut m = UaavPlant::default();
+            f(&mut m.params);
+            assert_eq!(refused(&m), name);
+        }
+    }
+}

@@ -1,5 +1,19 @@
-//! The FMI interface contract between the plant and the controller (docs/design.md §5):
-//! the names a third-party plant or controller must offer to be wired in.
+//! The FMI side that both FMUs share: everything here is about FMI names,
+//! nothing about how the vehicle moves or is controlled.
+//!
+//! - The interface contract between the plant and the controller
+//!   (docs/design.md §5): the variable names a third-party plant or
+//!   controller must offer to be wired in ([`STATE`], [`TAU`],
+//!   [`APPLIED_TAU`], [`closed_loop_connections`]), the model identifiers
+//!   and what both documentation pages say about the package.
+//! - [`declaration`]: the physics ↔ FMI mapping, i.e. the vehicle
+//!   parameters of [`crate::physics`] as FMI variables and the table from a
+//!   Rust field path (what a [`ParamError`](crate::physics::ParamError)
+//!   names) to the FMI variable name.
+//!
+//! [`crate::physics`] and [`crate::control`] do not depend on this module.
+
+pub mod declaration;
 
 /// Plant outputs = controller inputs: η then ν, as FMI variable names.
 pub const STATE: [&str; 12] = [

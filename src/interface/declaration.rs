@@ -4,15 +4,31 @@
 //! set").
 //!
 //! [`vehicle_parameters!`](crate::vehicle_parameters) hands the list to a
-//! callback macro of the FMU crate, which turns each entry into an
-//! `fmi2_export::Variable` bound to its [`PlantParams`](super::PlantParams)
-//! field. An entry is one of
+//! callback macro of the FMU crate, which turns each entry (and each entry
+//! of its own lists of the same shape) into two things:
+//!
+//! - an `fmi2_export::Variable` bound to its field
+//!   ([`parameter_variable!`](crate::parameter_variable));
+//! - a row `(field path, FMI name)` of the FMU's table
+//!   ([`parameter_field!`](crate::parameter_field)), through which
+//!   [`fmi_name`] turns the Rust field path of a
+//!   [`ParamError`](crate::physics::ParamError) into the name of the
+//!   variable the master set.
+//!
+//! Both come from the same entry, so a declared parameter cannot lack its
+//! row. An entry is one of
 //!
 //! - `(real, "name", Variability, "unit", min, max, "description", [field path])`
 //! - `(count, "name", min, "description", [field path])` (a `usize` resolution)
+//! - `(switch, "name", Variability, "description", [field path])` (a `bool`)
 //!
-//! where the field path is relative to a `PlantParams`. Names are the dotted
-//! FMI names used by [`PlantParams::validate`](super::PlantParams::validate).
+//! where the field path is the place of the value in the validated struct
+//! (a [`PlantParams`](crate::physics::PlantParams) for this list), written
+//! as [`ParamError::field`](crate::physics::ParamError::field) spells it
+//! (`vehicle.i_x`, `vehicle.linear_damping_water[0]`). The names are the
+//! dotted FMI names. The macros are exported at the crate root
+//! (`uaav::vehicle_parameters!`, ...); the FMU crate must depend on
+//! `fmi2-export`.
 
 /// Calls `$callback!($($args)*, [entries...])` with every vehicle,
 /// environment and slice-resolution parameter of [`PlantParams`](crate::physics::PlantParams).
@@ -125,6 +141,47 @@ macro_rules! parameter_variable {
             depends_on: &[],
         }
     };
+}
+
+/// One entry of [`vehicle_parameters!`](crate::vehicle_parameters) (or an
+/// FMU's own list of the same shape) as a row `(field path, FMI name)` of
+/// the FMU's field table: the entry's field path after `$field_prefix`,
+/// spelt as [`ParamError::field`](crate::physics::ParamError::field) spells
+/// it, and the variable name `$prefix` + name that
+/// [`parameter_variable!`](crate::parameter_variable) declares for the same
+/// entry. `$field_prefix` is the path from the struct the FMU validates to
+/// the struct the list's paths start from (`"nominal."` for the
+/// controller's nominal plant, else `""`).
+#[macro_export]
+macro_rules! parameter_field {
+    (@row $field_prefix:literal, $prefix:literal, $name:literal, [$($path:tt)+]) => {
+        // Token by token, so that the text has no whitespace whatever the
+        // spacing the tokens carry from where they were written.
+        (concat!($field_prefix, $(stringify!($path)),+), concat!($prefix, $name))
+    };
+    ($field_prefix:literal, $prefix:literal,
+     (real, $name:literal, $var:ident, $unit:literal, $min:expr, $max:expr, $desc:literal, [$($path:tt)+])) => {
+        $crate::parameter_field!(@row $field_prefix, $prefix, $name, [$($path)+])
+    };
+    ($field_prefix:literal, $prefix:literal,
+     (count, $name:literal, $min:expr, $desc:literal, [$($path:tt)+])) => {
+        $crate::parameter_field!(@row $field_prefix, $prefix, $name, [$($path)+])
+    };
+    ($field_prefix:literal, $prefix:literal,
+     (switch, $name:literal, $var:ident, $desc:literal, [$($path:tt)+])) => {
+        $crate::parameter_field!(@row $field_prefix, $prefix, $name, [$($path)+])
+    };
+}
+
+/// The FMI name that `table` (an FMU's rows of
+/// [`parameter_field!`](crate::parameter_field)) gives the field path
+/// `field` of a [`ParamError`](crate::physics::ParamError); `None` if the
+/// table has no row for it.
+pub fn fmi_name(table: &[(&str, &'static str)], field: &str) -> Option<&'static str> {
+    table
+        .iter()
+        .find(|(path, _)| *path == field)
+        .map(|&(_, name)| name)
 }
 
 /// The `<UnitDefinitions>` of both FMUs, as a
