@@ -65,16 +65,20 @@ impl Scenario {
     }
 }
 
+/// A scenario name that is none of `default`, `physical`, `mismatch` (the
+/// name given).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown scenario {0:?}: expected default, physical or mismatch")]
+pub struct UnknownScenario(pub String);
+
 impl std::str::FromStr for Scenario {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
+    type Err = UnknownScenario;
+    fn from_str(s: &str) -> Result<Self, UnknownScenario> {
         match s {
             "default" => Ok(Scenario::Default),
             "physical" => Ok(Scenario::Physical),
             "mismatch" => Ok(Scenario::Mismatch),
-            _ => Err(format!(
-                "unknown scenario {s:?}: expected default, physical or mismatch"
-            )),
+            _ => Err(UnknownScenario(s.into())),
         }
     }
 }
@@ -290,6 +294,15 @@ pub fn paper(config: &PaperConfig) -> Result<PaperOutput, PaperError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_unknown_scenario_names_the_known_ones() {
+        assert_eq!("physical".parse(), Ok(Scenario::Physical));
+        assert_eq!(
+            "calm".parse::<Scenario>().unwrap_err().to_string(),
+            "unknown scenario \"calm\": expected default, physical or mismatch"
+        );
+    }
 
     #[test]
     fn the_package_is_found_in_the_folder_the_variable_names_or_the_error_says_how_to_build_it() {

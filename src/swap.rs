@@ -27,7 +27,7 @@ use std::str::FromStr;
 
 use crate::interface;
 use crate::master::graph;
-use crate::master::model::{Causality, ModelDescription, ScalarVariable};
+use crate::master::model::{Causality, ModelDescription, ModelDescriptionError, ScalarVariable};
 use crate::master::ssp::{self, Connection, Ssp, SspFmu, SystemStructure};
 use crate::master::{FormError, MasterError};
 
@@ -71,10 +71,66 @@ pub struct SwapConfig {
 /// Why a swap was refused.
 #[derive(Debug, thiserror::Error)]
 pub enum SwapError {
-    /// The base package or an FMU cannot be read, or the request is
-    /// inconsistent: the message names what.
-    #[error("{0}")]
-    Setup(String),
+    /// The base package cannot be read, or the new one cannot be built.
+    #[error(transparent)]
+    Ssp(#[from] ssp::SspError),
+    /// A replacing FMU cannot be read.
+    #[error("{}: {source}", .path.display())]
+    Read {
+        /// The FMU given to `--replace`.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// An FMU's modelDescription.xml is missing or unusable.
+    #[error("{}: {source}", .fmu.display())]
+    ModelDescription {
+        /// The FMU given to `--replace`, or its source in the base package
+        /// (`resources/….fmu`).
+        fmu: PathBuf,
+        /// What is wrong with it.
+        source: ModelDescriptionError,
+    },
+    /// A replacing FMU is not an FMI 2.0 Co-Simulation FMU.
+    #[error(
+        "{}: not an FMI 2.0 Co-Simulation FMU (fmiVersion {fmi_version}, {})",
+        .path.display(),
+        if *.co_simulation { "Co-Simulation" } else { "no Co-Simulation interface" }
+    )]
+    NotCoSimulation {
+        /// The FMU given to `--replace`.
+        path: PathBuf,
+        /// Its fmiVersion.
+        fmi_version: String,
+        /// Whether it has a Co-Simulation interface.
+        co_simulation: bool,
+    },
+    /// `--replace` or `--assume-no-feedthrough` names a component the base
+    /// package does not have.
+    #[error(
+        "{what} {component}: {} has no such component (components: {})",
+        .base.display(),
+        .components.join(", ")
+    )]
+    UnknownComponent {
+        /// The option: `--replace` or `--assume-no-feedthrough`.
+        what: &'static str,
+        /// The name given.
+        component: String,
+        /// The base package.
+        base: PathBuf,
+        /// Its components.
+        components: Vec<String>,
+    },
+    /// `--replace` names the same component twice.
+    #[error("--replace {0}: given twice")]
+    ReplacedTwice(String),
+    /// A `--replace` path that does not end in a file name.
+    #[error("{}: not a file name", .0.display())]
+    NotAFileName(PathBuf),
+    /// The new system cannot be wired (a connection the master refuses).
+    #[error(transparent)]
+    Master(#[from] MasterError),
     /// The new FMUs do not fit the connections: one message per problem.
     #[error(
         "the new FMU does not fit the package's connections ({} problem{}):{}",
@@ -89,12 +145,26 @@ pub enum SwapError {
         .0.display()
     )]
     OutIsBase(PathBuf),
-}
-
-impl From<ssp::SspError> for SwapError {
-    fn from(e: ssp::SspError) -> Self {
-        SwapError::Setup(e.to_string())
-    }
+    /// `--out` does not end in a file name.
+    #[error("--out {}: not a file name", .0.display())]
+    OutNotAFileName(PathBuf),
+    /// The folder of `--out` cannot be created.
+    #[error("cannot create {}: {source}", .path.display())]
+    CreateDir {
+        /// The folder.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// The new package cannot be written (to its temporary file, or renamed
+    /// to `--out`).
+    #[error("cannot write {}: {source}", .path.display())]
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
 }
 
 /// The new package and what the swap found.
@@ -170,21 +240,20 @@ fn grouped(names: &[String]) -> Vec<String> {
 }
 
 fn load(path: &Path) -> Result<(Vec<u8>, ModelDescription), SwapError> {
-    let bytes =
-        std::fs::read(path).map_err(|e| SwapError::Setup(format!("{}: {e}", path.display())))?;
-    let md = ssp::read_model_description(&bytes)
-        .map_err(|e| SwapError::Setup(format!("{}: {e}", path.display())))?;
+    let bytes = std::fs::read(path).map_err(|source| SwapError::Read {
+        path: path.into(),
+        source,
+    })?;
+    let md = ssp::read_model_description(&bytes).map_err(|source| SwapError::ModelDescription {
+        fmu: path.into(),
+        source,
+    })?;
     if md.fmi_version != "2.0" || md.cs_model_identifier.is_none() {
-        return Err(SwapError::Setup(format!(
-            "{}: not an FMI 2.0 Co-Simulation FMU (fmiVersion {}, {})",
-            path.display(),
-            md.fmi_version,
-            if md.cs_model_identifier.is_some() {
-                "Co-Simulation"
-            } else {
-                "no Co-Simulation interface"
-            }
-        )));
+        return Err(SwapError::NotCoSimulation {
+            path: path.into(),
+            co_simulation: md.cs_model_identifier.is_some(),
+            fmi_version: md.fmi_version,
+        });
     }
     Ok((bytes, md))
 }
@@ -255,18 +324,20 @@ pub fn swap(config: &SwapConfig) -> Result<Swapped, SwapError> {
         .iter()
         .map(|c| c.name.as_str())
         .collect();
-    let unknown = |c: &str, what: &str| {
-        SwapError::Setup(format!(
-            "{what} {c}: {} has no such component (components: {})",
-            config.base.display(),
-            names.join(", ")
-        ))
+    let unknown = |c: &str, what: &'static str| SwapError::UnknownComponent {
+        what,
+        component: c.into(),
+        base: config.base.clone(),
+        components: names.iter().map(|n| n.to_string()).collect(),
     };
     let mut units: BTreeMap<String, Unit> = BTreeMap::new();
     for c in &base.structure.components {
         let bytes = base.files[&c.source].clone();
-        let md = ssp::read_model_description(&bytes)
-            .map_err(|e| SwapError::Setup(format!("{}: {e}", c.source)))?;
+        let md =
+            ssp::read_model_description(&bytes).map_err(|source| SwapError::ModelDescription {
+                fmu: PathBuf::from(&c.source),
+                source,
+            })?;
         let file_name = c.source.trim_start_matches("resources/").to_string();
         units.insert(
             c.name.clone(),
@@ -288,17 +359,14 @@ pub fn swap(config: &SwapConfig) -> Result<Swapped, SwapError> {
             .get_mut(&r.component)
             .ok_or_else(|| unknown(&r.component, "--replace"))?;
         if unit.replaced {
-            return Err(SwapError::Setup(format!(
-                "--replace {}: given twice",
-                r.component
-            )));
+            return Err(SwapError::ReplacedTwice(r.component.clone()));
         }
         let (bytes, md) = load(&r.fmu)?;
         let file_name = r
             .fmu
             .file_name()
             .map(|f| f.to_string_lossy().into_owned())
-            .ok_or_else(|| SwapError::Setup(format!("{}: not a file name", r.fmu.display())))?;
+            .ok_or_else(|| SwapError::NotAFileName(r.fmu.clone()))?;
         *unit = Unit {
             file_name,
             bytes,
@@ -516,8 +584,7 @@ pub fn swap(config: &SwapConfig) -> Result<Swapped, SwapError> {
         })
         .collect();
     let refs: Vec<&ModelDescription> = mds.iter().collect();
-    let links = graph::resolve(&comp_names, &refs, &structure.connections)
-        .map_err(|e| SwapError::Setup(e.to_string()))?;
+    let links = graph::resolve(&comp_names, &refs, &structure.connections)?;
     match graph::gauss_seidel_order(&links, &comp_names, &refs) {
         Err(MasterError::AlgebraicLoop { components, .. }) => {
             let suspects: Vec<&String> = components
@@ -538,7 +605,7 @@ pub fn swap(config: &SwapConfig) -> Result<Swapped, SwapError> {
                     .map_or_else(|| components[0].as_str(), |s| s.as_str())
             ));
         }
-        Err(e) => return Err(SwapError::Setup(e.to_string())),
+        Err(e) => return Err(e.into()),
         Ok(_) => {}
     }
     for c in structure
@@ -623,20 +690,24 @@ pub fn swap(config: &SwapConfig) -> Result<Swapped, SwapError> {
 /// Writes the swapped package to `out` through a temporary file next to it,
 /// so that a failed write never leaves a truncated package behind.
 pub fn write(swapped: &Swapped, out: &Path) -> Result<(), SwapError> {
-    let setup = |e: std::io::Error, what: &str, p: &Path| {
-        SwapError::Setup(format!("cannot {what} {}: {e}", p.display()))
+    let write_err = |path: &Path, source| SwapError::Write {
+        path: path.into(),
+        source,
     };
     if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|e| setup(e, "create", dir))?;
+        std::fs::create_dir_all(dir).map_err(|source| SwapError::CreateDir {
+            path: dir.into(),
+            source,
+        })?;
     }
     let name = out
         .file_name()
-        .ok_or_else(|| SwapError::Setup(format!("--out {}: not a file name", out.display())))?;
+        .ok_or_else(|| SwapError::OutNotAFileName(out.into()))?;
     let tmp = out.with_file_name(format!(".{}.part", name.to_string_lossy()));
-    std::fs::write(&tmp, &swapped.bytes).map_err(|e| setup(e, "write", &tmp))?;
+    std::fs::write(&tmp, &swapped.bytes).map_err(|e| write_err(&tmp, e))?;
     std::fs::rename(&tmp, out).map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
-        setup(e, "write", out)
+        write_err(out, e)
     })
 }
 
@@ -684,6 +755,84 @@ mod tests {
         assert_eq!(m.closest("k2", |_| true)[0], "controller.k2");
         let m = md(&["tau.Z", "initial.eta.z", "initial.nu.w"]);
         assert_eq!(m.closest("eta0.z", |_| true)[0], "initial.eta.z");
+    }
+
+    /// The messages the command line prints (and tests of it match on).
+    #[test]
+    fn refusals_print_the_messages_of_the_command_line() {
+        let io = || std::io::Error::from(std::io::ErrorKind::NotFound);
+        let cases = [
+            (
+                SwapError::Read {
+                    path: "my/Lag.fmu".into(),
+                    source: io(),
+                },
+                format!("my/Lag.fmu: {}", io()),
+            ),
+            (
+                SwapError::ModelDescription {
+                    fmu: "resources/Lag.fmu".into(),
+                    source: ModelDescriptionError::Missing,
+                },
+                "resources/Lag.fmu: no modelDescription.xml in the FMU".into(),
+            ),
+            (
+                SwapError::NotCoSimulation {
+                    path: "Lag.fmu".into(),
+                    fmi_version: "3.0".into(),
+                    co_simulation: true,
+                },
+                "Lag.fmu: not an FMI 2.0 Co-Simulation FMU (fmiVersion 3.0, Co-Simulation)".into(),
+            ),
+            (
+                SwapError::NotCoSimulation {
+                    path: "Lag.fmu".into(),
+                    fmi_version: "2.0".into(),
+                    co_simulation: false,
+                },
+                "Lag.fmu: not an FMI 2.0 Co-Simulation FMU (fmiVersion 2.0, no Co-Simulation \
+                 interface)"
+                    .into(),
+            ),
+            (
+                SwapError::UnknownComponent {
+                    what: "--replace",
+                    component: "lag9".into(),
+                    base: "base.ssp".into(),
+                    components: vec!["lag2".into(), "lag1".into()],
+                },
+                "--replace lag9: base.ssp has no such component (components: lag2, lag1)".into(),
+            ),
+            (
+                SwapError::ReplacedTwice("lag1".into()),
+                "--replace lag1: given twice".into(),
+            ),
+            (
+                SwapError::NotAFileName("..".into()),
+                "..: not a file name".into(),
+            ),
+            (
+                SwapError::OutNotAFileName("..".into()),
+                "--out ..: not a file name".into(),
+            ),
+            (
+                SwapError::CreateDir {
+                    path: "out".into(),
+                    source: io(),
+                },
+                format!("cannot create out: {}", io()),
+            ),
+            (
+                SwapError::Write {
+                    path: "out/.new.ssp.part".into(),
+                    source: io(),
+                },
+                format!("cannot write out/.new.ssp.part: {}", io()),
+            ),
+        ];
+        for (e, text) in cases {
+            assert_eq!(e.to_string(), text, "{e:?}");
+        }
     }
 
     #[test]

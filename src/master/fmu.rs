@@ -21,8 +21,53 @@ use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::fmi2::{Fmi2Error, Fmi2Res};
 use fmi::traits::FmiImport;
 
-use super::model::{Causality, ModelDescription, VarType};
+use super::model::{Causality, ModelDescription, ModelDescriptionError, VarType};
+use super::runtime::RuntimeError;
 use super::MasterError;
+
+/// Why a component's FMU cannot be loaded (in [`MasterError::Load`], which
+/// names the component and its FMU).
+#[derive(Debug, thiserror::Error)]
+pub enum LoadError {
+    /// Its modelDescription.xml is missing or unusable.
+    #[error(transparent)]
+    ModelDescription(#[from] ModelDescriptionError),
+    /// The FMU is not FMI 2.0 (its fmiVersion).
+    #[error("fmiVersion {0} is not 2.0")]
+    FmiVersion(String),
+    /// The FMU has no Co-Simulation interface.
+    #[error("the FMU has no Co-Simulation interface")]
+    NoCoSimulation,
+    /// The `fmi` crate cannot extract the FMU or name its binary.
+    #[error(transparent)]
+    Import(#[from] fmi::Error),
+    /// The binary cannot be made loadable (e.g. no Python runtime for a
+    /// pythonfmu FMU).
+    #[error(transparent)]
+    Runtime(#[from] RuntimeError),
+}
+
+/// Why a start value cannot be set (in [`MasterError::StartValue`], which
+/// names the component, the variable and the value).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+pub enum StartValueError {
+    /// The variable is neither a parameter nor an input.
+    #[error("only parameters and inputs can be set")]
+    NotSettable,
+    /// The variable is a Real and the value is not a number.
+    #[error("not a number")]
+    NotANumber,
+    /// The variable is an Integer and the value is not an `i32`.
+    #[error("not an integer")]
+    NotAnInteger,
+    /// The variable is a Boolean and the value is none of `true`, `false`,
+    /// `1`, `0`.
+    #[error("not a Boolean (true, false, 1, 0)")]
+    NotABoolean,
+    /// The variable is a String and the value contains a NUL character.
+    #[error("contains NUL")]
+    ContainsNul,
+}
 
 /// Messages logged by FMUs on this thread, at most [`LOG_KEEP`].
 const LOG_KEEP: usize = 64;
@@ -103,25 +148,27 @@ impl Slave {
     /// Extracts, loads and instantiates (fmi2Instantiate, Co-Simulation)
     /// the `.fmu` in `bytes` as component `name`.
     pub fn load(name: &str, source: &str, bytes: &[u8]) -> Result<Self, MasterError> {
-        let setup = |m: String| MasterError::Setup(format!("component {name} ({source}): {m}"));
-        let md = super::model::read_model_description(bytes).map_err(|e| setup(e.to_string()))?;
+        let failed = |problem: LoadError| MasterError::Load {
+            component: name.into(),
+            fmu: source.into(),
+            problem: Box::new(problem),
+        };
+        let md = super::model::read_model_description(bytes).map_err(|e| failed(e.into()))?;
         if md.fmi_version != "2.0" {
-            return Err(setup(format!("fmiVersion {} is not 2.0", md.fmi_version)));
+            return Err(failed(LoadError::FmiVersion(md.fmi_version)));
         }
         if md.cs_model_identifier.is_none() {
-            return Err(setup("the FMU has no Co-Simulation interface".into()));
+            return Err(failed(LoadError::NoCoSimulation));
         }
         let import: Fmi2Import =
-            fmi::import::new(Cursor::new(bytes)).map_err(|e| setup(e.to_string()))?;
+            fmi::import::new(Cursor::new(bytes)).map_err(|e| failed(e.into()))?;
         let id = md.cs_model_identifier.as_deref().unwrap_or_default();
-        let binary = import
-            .shared_lib_path(id)
-            .map_err(|e| setup(e.to_string()))?;
+        let binary = import.shared_lib_path(id).map_err(|e| failed(e.into()))?;
         let python = super::runtime::prepare(
             &import.archive_path().join(&binary),
             &binary.display().to_string(),
         )
-        .map_err(|e| setup(e.to_string()))?;
+        .map_err(|e| failed(e.into()))?;
         take_messages();
         let instance = import
             .instantiate_cs(name, false, false)
@@ -197,49 +244,51 @@ impl Slave {
     /// Sets the start value of variable `var` from its text `value`
     /// (before initialization). Only parameters and inputs can be set.
     pub fn set_start(&mut self, var: &str, value: &str, time: f64) -> Result<(), MasterError> {
-        let bad = |m: String| MasterError::Setup(format!("--set {}.{var}={value}: {m}", self.name));
-        let (_, v) = self.md.variable(var).ok_or_else(|| {
-            let near = self.md.closest(var, |v| {
-                matches!(v.causality, Some(Causality::Parameter | Causality::Input))
-            });
-            let hint = if near.is_empty() {
-                String::new()
-            } else {
-                // The component is the text before the first dot, the
-                // rest is the variable: `controller.k2` of component
-                // `controller` is `--set controller.controller.k2=…`.
-                let forms: Vec<String> = near
-                    .iter()
-                    .map(|n| format!("--set {}.{n}={value}", self.name))
-                    .collect();
-                format!("; did you mean {}", forms.join(" or "))
-            };
-            bad(format!("{} has no variable {var}{hint}", self.name))
-        })?;
+        let bad = |problem: StartValueError| MasterError::StartValue {
+            component: self.name.clone(),
+            variable: var.into(),
+            value: value.into(),
+            problem,
+        };
+        let (_, v) = self
+            .md
+            .variable(var)
+            .ok_or_else(|| MasterError::UnknownVariable {
+                component: self.name.clone(),
+                variable: var.into(),
+                value: value.into(),
+                near: self.md.closest(var, |v| {
+                    matches!(v.causality, Some(Causality::Parameter | Causality::Input))
+                }),
+            })?;
         if !matches!(v.causality, Some(Causality::Parameter | Causality::Input)) {
-            return Err(bad("only parameters and inputs can be set".into()));
+            return Err(bad(StartValueError::NotSettable));
         }
         let vr = [v.value_reference];
         let value = value.trim();
         let r = match v.var_type {
             VarType::Real => {
-                let x: f64 = value.parse().map_err(|_| bad("not a number".into()))?;
+                let x: f64 = value
+                    .parse()
+                    .map_err(|_| bad(StartValueError::NotANumber))?;
                 self.instance.set_real(&vr, &[x])
             }
             VarType::Integer => {
-                let x: i32 = value.parse().map_err(|_| bad("not an integer".into()))?;
+                let x: i32 = value
+                    .parse()
+                    .map_err(|_| bad(StartValueError::NotAnInteger))?;
                 self.instance.set_integer(&vr, &[x])
             }
             VarType::Boolean => {
                 let x = match value {
                     "true" | "1" => 1,
                     "false" | "0" => 0,
-                    _ => return Err(bad("not a Boolean (true, false, 1, 0)".into())),
+                    _ => return Err(bad(StartValueError::NotABoolean)),
                 };
                 self.instance.set_boolean(&vr, &[x])
             }
             VarType::String => {
-                let s = CString::new(value).map_err(|_| bad("contains NUL".into()))?;
+                let s = CString::new(value).map_err(|_| bad(StartValueError::ContainsNul))?;
                 self.instance.set_string(&vr, &[s]).map(|()| Fmi2Res::OK)
             }
         };

@@ -16,9 +16,36 @@
 
 use std::collections::HashMap;
 
-use super::model::{Causality, ModelDescription, VarType};
+use super::model::{Causality, ModelDescription, PortError, VarType};
 use super::ssp::Connection;
 use super::MasterError;
+
+/// Why a connection cannot be executed (in [`MasterError::Connection`],
+/// which names the connection).
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ConnectionError {
+    /// An end names a component the system does not have.
+    #[error("no component {0}")]
+    NoComponent(String),
+    /// An end is not a variable of its component with the causality the
+    /// connection needs.
+    #[error(transparent)]
+    Port(#[from] PortError),
+    /// The two ends have different types.
+    #[error("{output} output to {input} input")]
+    TypeMismatch {
+        /// Type of the source output.
+        output: VarType,
+        /// Type of the destination input.
+        input: VarType,
+    },
+    /// Both ends are Strings, which the master does not exchange.
+    #[error("String connections are not supported")]
+    StringConnection,
+    /// Another connection already sets the destination input.
+    #[error("the input is already driven by {0}")]
+    AlreadyDriven(String),
+}
 
 /// A variable of a component: indices into the component list and into
 /// that component's `ModelDescription::variables`.
@@ -62,14 +89,17 @@ pub fn resolve(
         .collect();
     let mut links: Vec<Link> = Vec::with_capacity(connections.len());
     for c in connections {
-        let bad = |m: String| MasterError::Setup(format!("connection {c}: {m}"));
+        let bad = |problem: ConnectionError| MasterError::Connection {
+            connection: c.clone(),
+            problem: Box::new(problem),
+        };
         let port = |element: &str, connector: &str, want: Causality| {
             let &ci = index
                 .get(element)
-                .ok_or_else(|| bad(format!("no component {element}")))?;
+                .ok_or_else(|| bad(ConnectionError::NoComponent(element.into())))?;
             let (vi, v) = descriptions[ci]
                 .port(element, connector, want)
-                .map_err(|e| bad(e.to_string()))?;
+                .map_err(|e| bad(e.into()))?;
             Ok::<_, MasterError>((
                 Port {
                     component: ci,
@@ -81,19 +111,16 @@ pub fn resolve(
         let (from, fv) = port(&c.start_element, &c.start_connector, Causality::Output)?;
         let (to, tv) = port(&c.end_element, &c.end_connector, Causality::Input)?;
         if fv.var_type != tv.var_type {
-            return Err(bad(format!(
-                "{} output to {} input",
-                fv.var_type, tv.var_type
-            )));
+            return Err(bad(ConnectionError::TypeMismatch {
+                output: fv.var_type,
+                input: tv.var_type,
+            }));
         }
         if fv.var_type == VarType::String {
-            return Err(bad("String connections are not supported".into()));
+            return Err(bad(ConnectionError::StringConnection));
         }
         if let Some(other) = links.iter().find(|l| l.to == to) {
-            return Err(bad(format!(
-                "the input is already driven by {}",
-                other.label
-            )));
+            return Err(bad(ConnectionError::AlreadyDriven(other.label.clone())));
         }
         links.push(Link {
             from,

@@ -63,11 +63,77 @@ pub enum MasterError {
     /// The SSP package cannot be read or is not supported.
     #[error(transparent)]
     Ssp(#[from] ssp::SspError),
-    /// The system or the run configuration is inconsistent (unknown
-    /// component or variable, bad connection, bad time grid, ...): the
-    /// message names what.
-    #[error("{0}")]
-    Setup(String),
+    /// The SSP has no components.
+    #[error("the SSP has no components")]
+    NoComponents,
+    /// A component's FMU cannot be loaded.
+    #[error("component {component} ({fmu}): {problem}")]
+    Load {
+        /// Component name.
+        component: String,
+        /// Its FMU inside the package, e.g. `resources/Lag.fmu`.
+        fmu: String,
+        /// What is wrong with the FMU (boxed: the `fmi` crate's error is
+        /// large).
+        #[source]
+        problem: Box<fmu::LoadError>,
+    },
+    /// A connection cannot be executed.
+    #[error("connection {connection}: {problem}")]
+    Connection {
+        /// The connection as written in the SSD.
+        connection: ssp::Connection,
+        /// What is wrong with it (boxed, to keep the error small).
+        #[source]
+        problem: Box<graph::ConnectionError>,
+    },
+    /// A component named by a start value or by `--assume-no-feedthrough`
+    /// that the system does not have.
+    #[error(
+        "{what} {component}: no such component (components: {})",
+        .components.join(", ")
+    )]
+    UnknownComponent {
+        /// What names it: `start value for` or `--assume-no-feedthrough`.
+        what: &'static str,
+        /// The name given.
+        component: String,
+        /// The system's components.
+        components: Vec<String>,
+    },
+    /// A start value (SSP binding or `--set`) for a variable the component
+    /// does not have.
+    #[error(
+        "--set {component}.{variable}={value}: {component} has no variable {variable}{}",
+        did_you_mean(.component, .value, .near)
+    )]
+    UnknownVariable {
+        /// Component name.
+        component: String,
+        /// The variable name given.
+        variable: String,
+        /// The value given.
+        value: String,
+        /// The component's parameters and inputs of the closest names.
+        near: Vec<String>,
+    },
+    /// A start value that cannot be set: the variable is not a parameter or
+    /// an input, or the value is not of its type.
+    #[error("--set {component}.{variable}={value}: {problem}")]
+    StartValue {
+        /// Component name.
+        component: String,
+        /// Variable name.
+        variable: String,
+        /// The value given.
+        value: String,
+        /// What is wrong.
+        #[source]
+        problem: fmu::StartValueError,
+    },
+    /// No usable time grid (stop time, step size).
+    #[error(transparent)]
+    TimeGrid(#[from] run::TimeGridError),
     /// The connections form a feedthrough cycle, which a Gauss–Seidel
     /// master without iteration cannot solve.
     #[error(
@@ -119,10 +185,185 @@ fn at_time(time: Option<f64>) -> String {
     time.map(|t| format!(" at t = {t} s")).unwrap_or_default()
 }
 
+/// `; did you mean --set c.a=v or --set c.b=v` for the close names, else
+/// nothing.
+fn did_you_mean(component: &str, value: &str, near: &[String]) -> String {
+    if near.is_empty() {
+        return String::new();
+    }
+    // The component is the text before the first dot, the rest is the
+    // variable: `controller.k2` of component `controller` is
+    // `--set controller.controller.k2=…`.
+    let forms: Vec<String> = near
+        .iter()
+        .map(|n| format!("--set {component}.{n}={value}"))
+        .collect();
+    format!("; did you mean {}", forms.join(" or "))
+}
+
 /// One `\n  FMU log: …` line per message.
 fn fmu_log(messages: &[String]) -> String {
     messages
         .iter()
         .map(|m| format!("\n  FMU log: {m}"))
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::fmu::{LoadError, StartValueError};
+    use super::graph::ConnectionError;
+    use super::model::{Causality, ModelDescriptionError, PortError, VarType};
+    use super::run::{step_count, TimeGridError};
+    use super::ssp::Connection;
+    use super::MasterError;
+
+    fn load(problem: LoadError) -> MasterError {
+        MasterError::Load {
+            component: "lag1".into(),
+            fmu: "resources/Lag.fmu".into(),
+            problem: Box::new(problem),
+        }
+    }
+
+    fn connection(problem: ConnectionError) -> MasterError {
+        MasterError::Connection {
+            connection: Connection::new("a", "y", "b", "u"),
+            problem: Box::new(problem),
+        }
+    }
+
+    fn start(variable: &str, value: &str, problem: StartValueError) -> MasterError {
+        MasterError::StartValue {
+            component: "lag1".into(),
+            variable: variable.into(),
+            value: value.into(),
+            problem,
+        }
+    }
+
+    fn unknown_variable(variable: &str, value: &str, near: &[&str]) -> MasterError {
+        MasterError::UnknownVariable {
+            component: "lag1".into(),
+            variable: variable.into(),
+            value: value.into(),
+            near: near.iter().map(|n| n.to_string()).collect(),
+        }
+    }
+
+    /// The messages the command line prints (and tests of it match on).
+    #[test]
+    fn setup_errors_print_the_messages_of_the_command_line() {
+        let components = vec!["a".to_string(), "b".to_string()];
+        let cases = [
+            (MasterError::NoComponents, "the SSP has no components"),
+            (
+                load(LoadError::FmiVersion("3.0".into())),
+                "component lag1 (resources/Lag.fmu): fmiVersion 3.0 is not 2.0",
+            ),
+            (
+                load(LoadError::NoCoSimulation),
+                "component lag1 (resources/Lag.fmu): the FMU has no Co-Simulation interface",
+            ),
+            (
+                load(ModelDescriptionError::Missing.into()),
+                "component lag1 (resources/Lag.fmu): no modelDescription.xml in the FMU",
+            ),
+            (
+                connection(ConnectionError::NoComponent("b".into())),
+                "connection a.y -> b.u: no component b",
+            ),
+            (
+                connection(
+                    PortError::Causality {
+                        component: "a".into(),
+                        variable: "y".into(),
+                        want: Causality::Output,
+                    }
+                    .into(),
+                ),
+                "connection a.y -> b.u: a.y is not an output",
+            ),
+            (
+                connection(ConnectionError::TypeMismatch {
+                    output: VarType::Real,
+                    input: VarType::Integer,
+                }),
+                "connection a.y -> b.u: Real output to Integer input",
+            ),
+            (
+                connection(ConnectionError::StringConnection),
+                "connection a.y -> b.u: String connections are not supported",
+            ),
+            (
+                connection(ConnectionError::AlreadyDriven("c.y -> b.u".into())),
+                "connection a.y -> b.u: the input is already driven by c.y -> b.u",
+            ),
+            (
+                MasterError::UnknownComponent {
+                    what: "--assume-no-feedthrough",
+                    component: "c".into(),
+                    components: components.clone(),
+                },
+                "--assume-no-feedthrough c: no such component (components: a, b)",
+            ),
+            (
+                MasterError::UnknownComponent {
+                    what: "start value for",
+                    component: "c".into(),
+                    components,
+                },
+                "start value for c: no such component (components: a, b)",
+            ),
+            (
+                unknown_variable("nope", "1", &[]),
+                "--set lag1.nope=1: lag1 has no variable nope",
+            ),
+            (
+                unknown_variable("t", "0.1", &["T", "k.T"]),
+                "--set lag1.t=0.1: lag1 has no variable t; did you mean --set lag1.T=0.1 or \
+                 --set lag1.k.T=0.1",
+            ),
+            (
+                start("y", "1", StartValueError::NotSettable),
+                "--set lag1.y=1: only parameters and inputs can be set",
+            ),
+            (
+                start("T", "x", StartValueError::NotANumber),
+                "--set lag1.T=x: not a number",
+            ),
+            (
+                start("n", "1.5", StartValueError::NotAnInteger),
+                "--set lag1.n=1.5: not an integer",
+            ),
+            (
+                start("on", "yes", StartValueError::NotABoolean),
+                "--set lag1.on=yes: not a Boolean (true, false, 1, 0)",
+            ),
+            (
+                start("s", "a\0b", StartValueError::ContainsNul),
+                "--set lag1.s=a\0b: contains NUL",
+            ),
+            (
+                TimeGridError::NoStopTime.into(),
+                "no stop time: give --stop",
+            ),
+            (
+                TimeGridError::NoStepSize.into(),
+                "no step size: give --step",
+            ),
+            (
+                step_count(0.0, 0.0, 0.1).unwrap_err(),
+                "bad time grid: start 0, stop 0, step 0.1 (need finite values, step > 0, \
+                 stop > start)",
+            ),
+            (
+                step_count(0.0, 1e10, 1.0).unwrap_err(),
+                "10000000000 steps is too many",
+            ),
+        ];
+        for (e, text) in cases {
+            assert_eq!(e.to_string(), text, "{e:?}");
+        }
+    }
 }

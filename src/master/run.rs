@@ -206,12 +206,41 @@ impl RunResult {
     }
 }
 
+/// Why there is no time grid to run on (in [`MasterError::TimeGrid`]).
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum TimeGridError {
+    /// Neither `--stop`, the SSP nor any FMU gives a stop time.
+    #[error("no stop time: give --stop")]
+    NoStopTime,
+    /// Neither `--step`, the SSP nor any FMU gives a step size.
+    #[error("no step size: give --step")]
+    NoStepSize,
+    /// The values do not make a grid.
+    #[error(
+        "bad time grid: start {start}, stop {stop}, step {step} (need finite values, step > 0, stop > start)"
+    )]
+    Invalid {
+        /// Start time (s).
+        start: f64,
+        /// Stop time (s).
+        stop: f64,
+        /// Communication step (s).
+        step: f64,
+    },
+    /// More than 10^9 steps (the number of steps).
+    #[error("{0} steps is too many")]
+    TooManySteps(f64),
+}
+
 /// Number of steps N of the grid start + k·h up to stop.
 pub fn step_count(start: f64, stop: f64, h: f64) -> Result<usize, MasterError> {
     if !(start.is_finite() && stop.is_finite() && h.is_finite()) || h <= 0.0 || stop <= start {
-        return Err(MasterError::Setup(format!(
-            "bad time grid: start {start}, stop {stop}, step {h} (need finite values, step > 0, stop > start)"
-        )));
+        return Err(TimeGridError::Invalid {
+            start,
+            stop,
+            step: h,
+        }
+        .into());
     }
     let r = (stop - start) / h;
     let nr = r.round();
@@ -221,7 +250,7 @@ pub fn step_count(start: f64, stop: f64, h: f64) -> Result<usize, MasterError> {
         r.ceil()
     };
     if n > 1e9 {
-        return Err(MasterError::Setup(format!("{n} steps is too many")));
+        return Err(TimeGridError::TooManySteps(n).into());
     }
     Ok(n.max(1.0) as usize)
 }
@@ -321,7 +350,7 @@ pub fn run(config: &RunConfig) -> Result<RunResult, MasterError> {
     let ssp = Ssp::read(&config.ssp)?;
     let structure = &ssp.structure;
     if structure.components.is_empty() {
-        return Err(MasterError::Setup("the SSP has no components".into()));
+        return Err(MasterError::NoComponents);
     }
 
     let mut slaves = Vec::with_capacity(structure.components.len());
@@ -332,10 +361,11 @@ pub fn run(config: &RunConfig) -> Result<RunResult, MasterError> {
     let mut warnings = Vec::new();
     for c in &config.assume_no_feedthrough {
         if !names.contains(c) {
-            return Err(MasterError::Setup(format!(
-                "--assume-no-feedthrough {c}: no such component (components: {})",
-                names.join(", ")
-            )));
+            return Err(MasterError::UnknownComponent {
+                what: "--assume-no-feedthrough",
+                component: c.clone(),
+                components: names,
+            });
         }
     }
     // The descriptions the wiring is ordered by: a component assumed
@@ -387,12 +417,12 @@ pub fn run(config: &RunConfig) -> Result<RunResult, MasterError> {
         .stop
         .or(e.stop_time)
         .or_else(|| min_of(|m| m.default_stop))
-        .ok_or_else(|| MasterError::Setup("no stop time: give --stop".into()))?;
+        .ok_or(TimeGridError::NoStopTime)?;
     let h = config
         .step
         .or(e.step_size)
         .or_else(|| min_of(|m| m.default_step))
-        .ok_or_else(|| MasterError::Setup("no step size: give --step".into()))?;
+        .ok_or(TimeGridError::NoStepSize)?;
     let n = step_count(start, stop, h)?;
     let last = stop - time_at(start, stop, h, n, n - 1);
     if (last - h).abs() > 1e-9 * h {
@@ -419,10 +449,11 @@ pub fn run(config: &RunConfig) -> Result<RunResult, MasterError> {
     );
     for (c, _, _) in &starts {
         if !names.contains(c) {
-            return Err(MasterError::Setup(format!(
-                "start value for {c}: no such component (components: {})",
-                names.join(", ")
-            )));
+            return Err(MasterError::UnknownComponent {
+                what: "start value for",
+                component: c.clone(),
+                components: names,
+            });
         }
     }
     for s in slaves.iter_mut() {
