@@ -175,9 +175,17 @@ pub enum MasterError {
         /// What the FMU logged during the call.
         messages: Vec<String>,
     },
-    /// Writing the results failed (the file and the I/O error).
+    /// Writing the results failed.
+    #[error("output: {}: {source}", .path.display())]
+    Io {
+        /// The file or folder.
+        path: std::path::PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// summary.json cannot be serialized.
     #[error("output: {0}")]
-    Io(String),
+    Json(#[source] serde_json::Error),
 }
 
 /// ` at t = 1.5 s` for a call at a simulation time, else nothing.
@@ -365,5 +373,11 @@ mod tests {
         for (e, text) in cases {
             assert_eq!(e.to_string(), text, "{e:?}");
         }
+        let io = || std::io::Error::from(std::io::ErrorKind::NotFound);
+        let e = MasterError::Io {
+            path: "out/results.csv".into(),
+            source: io(),
+        };
+        assert_eq!(e.to_string(), format!("output: out/results.csv: {}", io()));
     }
 }

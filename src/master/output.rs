@@ -79,13 +79,15 @@ pub fn summary_json(r: &RunResult, ssp: &Path) -> serde_json::Value {
 
 /// Writes `results.csv` and `summary.json` into `dir` (created if missing).
 pub fn write(r: &RunResult, ssp: &Path, dir: &Path) -> Result<(), MasterError> {
-    let io = |p: &Path, e: std::io::Error| MasterError::Io(format!("{}: {e}", p.display()));
+    let io = |p: &Path, source| MasterError::Io {
+        path: p.into(),
+        source,
+    };
     std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
     let csv = dir.join("results.csv");
     std::fs::write(&csv, results_csv(r)).map_err(|e| io(&csv, e))?;
     let summary = dir.join("summary.json");
-    let text = serde_json::to_string_pretty(&summary_json(r, ssp))
-        .map_err(|e| MasterError::Io(e.to_string()))?;
+    let text = serde_json::to_string_pretty(&summary_json(r, ssp)).map_err(MasterError::Json)?;
     std::fs::write(&summary, text + "\n").map_err(|e| io(&summary, e))?;
     Ok(())
 }
