@@ -9,13 +9,16 @@
 //!   wire the two (docs/design.md §5) and the physics ↔ FMI mapping of the
 //!   parameters;
 //! - with the `cli` feature: [`master`] (co-simulation of an SSP package),
-//!   [`report`] (metrics and figures) and [`paper`] (the main job).
+//!   [`report`] (metrics and figures), [`paper`] (the main job) and
+//!   [`bench`] (what the FMUs cost beyond their physics).
 //!
 //! What may not live here: FMI export code (that is `fmi2-export` and the
 //! FMU crates under `fmus/`), and, without the `cli` feature, anything that
 //! does I/O or pulls a dependency the FMUs do not need: the FMU crates
 //! depend on this crate with `default-features = false`.
 
+#[cfg(feature = "cli")]
+pub mod bench;
 pub mod control;
 pub mod interface;
 #[cfg(feature = "cli")]

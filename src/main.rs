@@ -14,6 +14,10 @@
 //! [--set COMPONENT.VARIABLE=VALUE]...` is the main job: the paper's closed
 //! loop through the shipped SSP package, its metrics and figures (see
 //! [`uaav::paper`]).
+//!
+//! `uaav bench [--json] [--repeats N] [--steps N] [--ssp FILE] [--python
+//! PY] [--pythonfmu-plant FMU]` measures what the FMUs cost beyond their
+//! physics (see [`uaav::bench`]).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -40,6 +44,79 @@ enum Command {
     /// Reproduce the paper: run the closed loop of the built SSP with both
     /// observers, write results, summary.json and the figures.
     Paper(PaperArgs),
+    /// Measure what the FMUs cost beyond their physics: each FMU's
+    /// fmi2DoStep, the FMI loop against the same loop in Rust, whole
+    /// processes, fmpy and a pythonfmu plant (medians of interleaved rounds).
+    Bench(BenchArgs),
+}
+
+/// Arguments of `uaav bench`.
+#[derive(clap::Args, Debug)]
+struct BenchArgs {
+    /// Print one JSON object instead of the table.
+    #[arg(long)]
+    json: bool,
+    /// Rounds; each measures everything once.
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u16).range(1..))]
+    repeats: u16,
+    /// Steps of 1 ms of each per-FMU measurement.
+    #[arg(long, default_value_t = 500, value_parser = clap::value_parser!(u32).range(1..))]
+    steps: u32,
+    /// The SSP package [default: found as `uaav paper` finds it].
+    #[arg(long)]
+    ssp: Option<PathBuf>,
+    /// The Python with fmpy and uaav_batch for the fmpy loop [default:
+    /// $UAAV_PYTHON, else .venv/bin/python; not measured when it lacks them].
+    #[arg(long)]
+    python: Option<PathBuf>,
+    /// A pythonfmu plant FMU for the loop with it [default:
+    /// ThirdPartyPlant.fmu in ../thirdparty from this binary (tests/run
+    /// builds it); not measured when there is none].
+    #[arg(long)]
+    pythonfmu_plant: Option<PathBuf>,
+}
+
+fn bench(args: BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
+    let exe_dir = std::env::current_exe()?
+        .parent()
+        .map(std::path::Path::to_path_buf)
+        .unwrap_or_default();
+    let python = args
+        .python
+        .or_else(|| std::env::var_os("UAAV_PYTHON").map(PathBuf::from))
+        .or_else(|| Some(PathBuf::from(".venv/bin/python")))
+        .filter(|p| {
+            std::process::Command::new(p)
+                .args(["-c", "import fmpy, uaav_batch"])
+                .output()
+                .is_ok_and(|o| o.status.success())
+        });
+    if let (Some(p), None) = (&python, std::env::var_os("UAAV_PYTHON")) {
+        // The pythonfmu plant runs in this interpreter's environment.
+        std::env::set_var("UAAV_PYTHON", p);
+    }
+    let pythonfmu_plant = match args.pythonfmu_plant {
+        Some(p) if !p.is_file() => {
+            return Err(format!("--pythonfmu-plant {}: no such file", p.display()).into())
+        }
+        Some(p) => Some(p),
+        None => Some(exe_dir.join("../thirdparty/ThirdPartyPlant.fmu")).filter(|p| p.is_file()),
+    };
+    let config = uaav::bench::BenchConfig {
+        ssp: uaav::paper::find_package(args.ssp.as_deref())?,
+        repeats: usize::from(args.repeats),
+        steps: args.steps as usize,
+        python,
+        pythonfmu_plant,
+        monolithic_example: Some(exe_dir.join("examples/closed_loop")).filter(|p| p.is_file()),
+    };
+    let report = uaav::bench::bench(&config)?;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    } else {
+        print!("{}", uaav::bench::table(&report));
+    }
+    Ok(())
 }
 
 /// Arguments of `uaav paper`.
@@ -263,6 +340,7 @@ fn main() -> ExitCode {
         Command::Run(args) => run(args).map_err(Into::into),
         Command::Swap(args) => swap(args),
         Command::Paper(args) => paper(args),
+        Command::Bench(args) => bench(args),
     };
     let code = match outcome {
         Ok(()) => 0,
