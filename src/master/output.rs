@@ -17,14 +17,21 @@ use super::MasterError;
 /// A number as CSV text: shortest round-trip decimal, exponent form for
 /// very large or small magnitudes, `nan`/`inf`/`-inf` for non-finite values.
 pub fn format_number(x: f64) -> String {
+    let mut s = String::new();
+    write_number(&mut s, x);
+    s
+}
+
+/// Appends [`format_number`]'s text of `x` to `s` (no allocation of its own).
+fn write_number(s: &mut String, x: f64) {
     if x.is_nan() {
-        "nan".into()
+        s.push_str("nan");
     } else if x.is_infinite() {
-        if x > 0.0 { "inf" } else { "-inf" }.into()
+        s.push_str(if x > 0.0 { "inf" } else { "-inf" });
     } else if x != 0.0 && (x.abs() >= 1e16 || x.abs() < 1e-5) {
-        format!("{x:e}")
+        let _ = write!(s, "{x:e}");
     } else {
-        format!("{x}")
+        let _ = write!(s, "{x}");
     }
 }
 
@@ -38,7 +45,7 @@ pub fn results_csv(r: &RunResult) -> String {
             if j > 0 {
                 s.push(',');
             }
-            let _ = write!(s, "{}", format_number(*v));
+            write_number(&mut s, *v);
         }
         s.push('\n');
     }

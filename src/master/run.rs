@@ -303,6 +303,80 @@ impl Recorded {
     }
 }
 
+/// One transfer of the exchange: either a run of consecutive Real links
+/// from one component to another, moved with one fmi2GetReal and one
+/// fmi2SetReal (the same values link-by-link exchange gives: setting the
+/// inputs of one component cannot change the outputs of another), or a
+/// single link of another type (or from a component to itself).
+enum Transfer {
+    /// Real links from component `from` to component `to`, in order.
+    Real {
+        from: usize,
+        to: usize,
+        from_vrs: Vec<u32>,
+        to_vrs: Vec<u32>,
+        buf: Vec<f64>,
+    },
+    /// The link at this index of the links.
+    Single(usize),
+}
+
+/// The transfers of the links `order` (indices into `links`), in order.
+fn transfers(links: &[Link], order: &[usize]) -> Vec<Transfer> {
+    let mut out: Vec<Transfer> = Vec::new();
+    for &j in order {
+        let l = &links[j];
+        let (a, b) = (l.from.component, l.to.component);
+        if l.var_type != VarType::Real || a == b {
+            out.push(Transfer::Single(j));
+            continue;
+        }
+        match out.last_mut() {
+            Some(Transfer::Real {
+                from,
+                to,
+                from_vrs,
+                to_vrs,
+                buf,
+            }) if *from == a && *to == b => {
+                from_vrs.push(l.from_vr);
+                to_vrs.push(l.to_vr);
+                buf.push(0.0);
+            }
+            _ => out.push(Transfer::Real {
+                from: a,
+                to: b,
+                from_vrs: vec![l.from_vr],
+                to_vrs: vec![l.to_vr],
+                buf: vec![0.0],
+            }),
+        }
+    }
+    out
+}
+
+impl Transfer {
+    /// Moves the values of this transfer at time `t`.
+    fn run(&mut self, slaves: &mut [Slave], links: &[Link], t: f64) -> Result<(), MasterError> {
+        match self {
+            Transfer::Real {
+                from,
+                to,
+                from_vrs,
+                to_vrs,
+                buf,
+            } => {
+                slaves[*from].get_real(from_vrs, buf, t)?;
+                slaves[*to].set_real(to_vrs, buf, t)
+            }
+            Transfer::Single(j) => {
+                let v = read_link(slaves, &links[*j], t)?;
+                write_link(slaves, &links[*j], v, t)
+            }
+        }
+    }
+}
+
 /// Reads the value at `link.from` (as f64; Integer and Boolean exact).
 fn read_link(slaves: &mut [Slave], link: &Link, t: f64) -> Result<f64, MasterError> {
     let s = &mut slaves[link.from.component];
@@ -542,15 +616,37 @@ pub fn run(config: &RunConfig) -> Result<RunResult, MasterError> {
         pb
     });
 
+    // Gauss–Seidel: the links in feedthrough order, in transfers. Jacobi:
+    // each link's source column of the row, then per destination component
+    // one fmi2SetReal of its Real inputs (other types link by link).
+    let mut gauss_seidel = transfers(&links, &order);
+    let source_col: Vec<usize> = links.iter().map(|l| col_of[&l.from]).collect();
+    let mut jacobi_real: Vec<(usize, Vec<u32>, Vec<usize>, Vec<f64>)> = Vec::new();
+    let mut jacobi_other: Vec<usize> = Vec::new();
+    for (j, l) in links.iter().enumerate() {
+        if l.var_type != VarType::Real {
+            jacobi_other.push(j);
+            continue;
+        }
+        let to = l.to.component;
+        match jacobi_real.iter_mut().find(|(c, ..)| *c == to) {
+            Some((_, vrs, cols, buf)) => {
+                vrs.push(l.to_vr);
+                cols.push(source_col[j]);
+                buf.push(0.0);
+            }
+            None => jacobi_real.push((to, vec![l.to_vr], vec![source_col[j]], vec![0.0])),
+        }
+    }
+
     let loop_started = Instant::now();
     for k in 0..=n {
         let t = time_at(start, stop, h, n, k);
         row[0] = t;
         match config.scheme {
             Scheme::GaussSeidel => {
-                for &j in &order {
-                    let v = read_link(&mut slaves, &links[j], t)?;
-                    write_link(&mut slaves, &links[j], v, t)?;
+                for transfer in &mut gauss_seidel {
+                    transfer.run(&mut slaves, &links, t)?;
                 }
                 for (s, r) in slaves.iter_mut().zip(recorded.iter_mut()) {
                     r.read(s, t, &mut row)?;
@@ -560,8 +656,14 @@ pub fn run(config: &RunConfig) -> Result<RunResult, MasterError> {
                 for (s, r) in slaves.iter_mut().zip(recorded.iter_mut()) {
                     r.read(s, t, &mut row)?;
                 }
-                for l in &links {
-                    write_link(&mut slaves, l, row[col_of[&l.from]], t)?;
+                for (to, vrs, cols, buf) in &mut jacobi_real {
+                    for (b, &c) in buf.iter_mut().zip(cols.iter()) {
+                        *b = row[c];
+                    }
+                    slaves[*to].set_real(vrs, buf, t)?;
+                }
+                for &j in &jacobi_other {
+                    write_link(&mut slaves, &links[j], row[source_col[j]], t)?;
                 }
             }
         }
