@@ -321,6 +321,19 @@ enum Transfer {
     Single(usize),
 }
 
+/// The Real inputs of one component under Jacobi exchange: set together
+/// from the row's source columns.
+struct JacobiInputs {
+    /// The component.
+    to: usize,
+    /// Its input value references.
+    vrs: Vec<u32>,
+    /// The row column of each one's source.
+    cols: Vec<usize>,
+    /// The values to set.
+    buf: Vec<f64>,
+}
+
 /// The transfers of the links `order` (indices into `links`), in order.
 fn transfers(links: &[Link], order: &[usize]) -> Vec<Transfer> {
     let mut out: Vec<Transfer> = Vec::new();
@@ -621,7 +634,7 @@ pub fn run(config: &RunConfig) -> Result<RunResult, MasterError> {
     // one fmi2SetReal of its Real inputs (other types link by link).
     let mut gauss_seidel = transfers(&links, &order);
     let source_col: Vec<usize> = links.iter().map(|l| col_of[&l.from]).collect();
-    let mut jacobi_real: Vec<(usize, Vec<u32>, Vec<usize>, Vec<f64>)> = Vec::new();
+    let mut jacobi_real: Vec<JacobiInputs> = Vec::new();
     let mut jacobi_other: Vec<usize> = Vec::new();
     for (j, l) in links.iter().enumerate() {
         if l.var_type != VarType::Real {
@@ -629,13 +642,18 @@ pub fn run(config: &RunConfig) -> Result<RunResult, MasterError> {
             continue;
         }
         let to = l.to.component;
-        match jacobi_real.iter_mut().find(|(c, ..)| *c == to) {
-            Some((_, vrs, cols, buf)) => {
-                vrs.push(l.to_vr);
-                cols.push(source_col[j]);
-                buf.push(0.0);
+        match jacobi_real.iter_mut().find(|g| g.to == to) {
+            Some(g) => {
+                g.vrs.push(l.to_vr);
+                g.cols.push(source_col[j]);
+                g.buf.push(0.0);
             }
-            None => jacobi_real.push((to, vec![l.to_vr], vec![source_col[j]], vec![0.0])),
+            None => jacobi_real.push(JacobiInputs {
+                to,
+                vrs: vec![l.to_vr],
+                cols: vec![source_col[j]],
+                buf: vec![0.0],
+            }),
         }
     }
 
@@ -656,11 +674,11 @@ pub fn run(config: &RunConfig) -> Result<RunResult, MasterError> {
                 for (s, r) in slaves.iter_mut().zip(recorded.iter_mut()) {
                     r.read(s, t, &mut row)?;
                 }
-                for (to, vrs, cols, buf) in &mut jacobi_real {
-                    for (b, &c) in buf.iter_mut().zip(cols.iter()) {
+                for g in &mut jacobi_real {
+                    for (b, &c) in g.buf.iter_mut().zip(&g.cols) {
                         *b = row[c];
                     }
-                    slaves[*to].set_real(vrs, buf, t)?;
+                    slaves[g.to].set_real(&g.vrs, &g.buf, t)?;
                 }
                 for &j in &jacobi_other {
                     write_link(&mut slaves, &links[j], row[source_col[j]], t)?;
