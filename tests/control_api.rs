@@ -20,6 +20,71 @@ fn step(plant: &Plant, t: f64, x: &mut State, tau: &Vector6<f64>) {
     plant.integrate(t, 1e-3, x, tau).unwrap();
 }
 
+/// A commit right after the outputs of the same sample were read (what the
+/// FMU does: fmi2GetReal, then fmi2DoStep) gives, bit for bit, what a commit
+/// alone gives; so does one after the outputs of other inputs, of a held
+/// sample, or of a changed external reference were read.
+#[test]
+fn a_commit_after_reading_its_outputs_is_a_commit_alone() {
+    let plant = Plant::new(PlantParams::default()).unwrap();
+    let orders = [
+        ObserverOrder::Off,
+        ObserverOrder::First,
+        ObserverOrder::Second,
+    ];
+    for (order, mode) in orders
+        .into_iter()
+        .flat_map(|o| [(o, ReferenceMode::BuiltIn), (o, ReferenceMode::External)])
+    {
+        let mut cp = ControllerParams::default();
+        cp.observer.order = order;
+        cp.reference.mode = mode;
+        let mut read_first = Controller::new(cp.clone()).unwrap();
+        let mut alone = Controller::new(cp).unwrap();
+        // The built-in reference at t = 0, held: a sensible external one.
+        let ext = Reference::new(ControllerParams::default().reference)
+            .sample(0.0, &ReferenceSample::default());
+        let mut x = plant.initial_state();
+        for k in 0..300 {
+            let t = k as f64 * 1e-3;
+            match k % 4 {
+                0 => {
+                    let _ = read_first.output(t, &x, &ext, GS);
+                }
+                1 => {
+                    let mut xp = x;
+                    xp[2] += 1e-3;
+                    let _ = read_first.output(t, &xp, &ext, GS);
+                }
+                2 => {
+                    let _ = read_first.output(t, &x, &ext, Sample::Held);
+                }
+                _ => {
+                    let mut other = ext;
+                    other.x1d[0] += 1.0;
+                    let _ = read_first.output(t, &x, &other, GS);
+                }
+            }
+            let a = read_first.commit(t, &x, &ext, GS).unwrap();
+            let b = alone.commit(t, &x, &ext, GS).unwrap();
+            let bits = |o: &uaav::control::ControlOutput| -> Vec<u64> {
+                o.tau
+                    .iter()
+                    .chain(o.disturbance_estimate.iter())
+                    .map(|v| v.to_bits())
+                    .collect()
+            };
+            assert_eq!(bits(&a), bits(&b), "{order:?}, {mode:?}, step {k}");
+            assert_eq!(
+                read_first.committed(),
+                alone.committed(),
+                "{order:?}, {mode:?}, step {k}"
+            );
+            step(&plant, t, &mut x, &a.tau);
+        }
+    }
+}
+
 #[test]
 fn output_is_pure_and_commit_advances_once() {
     let plant = Plant::new(PlantParams::default()).unwrap();

@@ -24,6 +24,8 @@
 //!   filters move on to `t`.
 //!
 //! Nothing allocates.
+use std::cell::RefCell;
+
 use nalgebra::{Matrix4, Vector4, Vector6};
 use serde::{Deserialize, Serialize};
 
@@ -403,6 +405,37 @@ pub struct Controller<N = NominalModel> {
     /// Held samples are evaluated for the predicted state (always, but for
     /// [`Controller::hold_stale_state_for_test`]).
     predict_held: bool,
+    /// The last evaluation and the inputs it was made for, so that a commit
+    /// of the sample whose outputs were just read (what an FMU does: the
+    /// outputs at a communication point, then fmi2DoStep) computes it once.
+    /// Not part of the state: cleared by everything that changes what an
+    /// evaluation depends on, and empty after deserialization.
+    #[serde(skip)]
+    memo: RefCell<Option<(EvaluationKey, Committed)>>,
+}
+
+/// The inputs of one evaluation, bit for bit: t, the measured state, the
+/// external reference, and the sample (kind and applied τ).
+type EvaluationKey = [u64; 32];
+
+fn evaluation_key(t: f64, x: &State, external: &ReferenceSample, sample: Sample) -> EvaluationKey {
+    let mut k = [0u64; 32];
+    let (kind, applied) = match sample {
+        Sample::Measured { applied: Some(a) } => (2, a),
+        Sample::Measured { applied: None } => (1, Vector6::zeros()),
+        Sample::Held => (0, Vector6::zeros()),
+    };
+    let values = std::iter::once(t)
+        .chain(x.iter().copied())
+        .chain(external.x1d.iter().copied())
+        .chain(external.dx1d.iter().copied())
+        .chain(external.ddx1d.iter().copied())
+        .chain(applied.iter().copied());
+    for (slot, v) in k.iter_mut().zip(values) {
+        *slot = v.to_bits();
+    }
+    k[31] = kind;
+    k
 }
 
 impl Controller<NominalModel> {
@@ -437,6 +470,7 @@ impl<N: NominalDynamics> Controller<N> {
             committed: None,
             coupling_sign: 1.0,
             predict_held: true,
+            memo: RefCell::new(None),
         }
     }
 
@@ -461,6 +495,7 @@ impl<N: NominalDynamics> Controller<N> {
     /// from its first measurement ([`super::observer`], "Warm start").
     pub fn reset(&mut self) {
         self.committed = None;
+        self.memo.replace(None);
     }
 
     /// Replace the sign of the coupling term by the +f₁ᵀe₁ of the paper's
@@ -469,6 +504,7 @@ impl<N: NominalDynamics> Controller<N> {
     #[doc(hidden)]
     pub fn flip_coupling_sign_for_test(&mut self) {
         self.coupling_sign = -self.coupling_sign;
+        self.memo.replace(None);
     }
 
     /// Evaluate [`Sample::Held`] samples for the state as given instead of
@@ -478,6 +514,7 @@ impl<N: NominalDynamics> Controller<N> {
     #[doc(hidden)]
     pub fn hold_stale_state_for_test(&mut self) {
         self.predict_held = false;
+        self.memo.replace(None);
     }
 
     /// The control and the other outputs at time `t` for the state
@@ -533,6 +570,7 @@ impl<N: NominalDynamics> Controller<N> {
             return Err(ControlError::NonFiniteResult { t });
         }
         self.committed = Some(c);
+        self.memo.replace(None);
         Ok(c.output)
     }
 
@@ -559,6 +597,19 @@ impl<N: NominalDynamics> Controller<N> {
 
     /// The whole computation of one sample, without side effects.
     fn evaluate(&self, t: f64, x: &State, external: &ReferenceSample, sample: Sample) -> Committed {
+        let key = evaluation_key(t, x, external, sample);
+        if let Some((k, c)) = &*self.memo.borrow() {
+            if *k == key {
+                return *c;
+            }
+        }
+        let c = self.compute(t, x, external, sample);
+        self.memo.replace(Some((key, c)));
+        c
+    }
+
+    /// [`Controller::evaluate`] without the memo.
+    fn compute(&self, t: f64, x: &State, external: &ReferenceSample, sample: Sample) -> Committed {
         let p = &self.params;
         let (k1, k2) = (p.gains.k1, p.gains.k2);
         // The committed sample this one follows, if it is earlier.

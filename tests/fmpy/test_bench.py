@@ -21,7 +21,7 @@ def report():
     env = dict(os.environ, UAAV_PYTHON=sys.executable)
     env.pop("LD_PRELOAD", None)
     p = subprocess.run(
-        [str(UAAV), "bench", "--json", "--repeats", "3", "--steps", "200",
+        [str(UAAV), "bench", "--json", "--repeats", "5", "--steps", "200",
          "--ssp", str(FMU_DIR / "UaavClosedLoop.ssp"), "--python", sys.executable,
          "--pythonfmu-plant", str(THIRD / "ThirdPartyPlant.fmu")],
         capture_output=True, text=True, env=env, cwd=ROOT)
@@ -49,13 +49,13 @@ def test_every_figure_is_measured(report):
                 "fmpy_loop_s", "fmi_loop_s", "monolithic_loop_s", "uaav_run_process_s",
                 "monolithic_process_s", "pythonfmu_loop_step_ns", "fmi_loop_step_ns"):
         assert report[key] is not None, key
-    assert report["rounds"] == 3
+    assert report["rounds"] == 5
     assert report["loop_steps"] == 2500
 
 
 def test_each_figure_is_a_median_within_its_spread(report):
     for name, s in stats(report).items():
-        assert s["n"] == 3, name
+        assert s["n"] == 5, name
         assert 0 < s["min"] <= s["median"] <= s["max"], (name, s)
 
 
