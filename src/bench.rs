@@ -165,6 +165,14 @@ pub enum BenchError {
         /// `plant` or `controller`.
         component: &'static str,
     },
+    /// A component lacks a variable the benchmark sets.
+    #[error("component {component} has no variable {variable}")]
+    NoVariable {
+        /// The component.
+        component: String,
+        /// The variable.
+        variable: String,
+    },
     /// An FMU call or the master failed.
     #[error(transparent)]
     Master(#[from] MasterError),
@@ -202,16 +210,18 @@ fn fmu_of(ssp: &Ssp, path: &Path, component: &'static str) -> Result<Vec<u8>, Be
 }
 
 /// Value references of `names` in `slave`'s model description.
-fn vrs(slave: &Slave, names: &[&str]) -> Vec<u32> {
+fn vrs(slave: &Slave, names: &[&str]) -> Result<Vec<u32>, BenchError> {
     names
         .iter()
         .map(|n| {
             slave
                 .md
                 .variable(n)
-                .unwrap_or_else(|| panic!("{} has no variable {n}", slave.name))
-                .1
-                .value_reference
+                .map(|(_, v)| v.value_reference)
+                .ok_or_else(|| BenchError::NoVariable {
+                    component: slave.name.clone(),
+                    variable: (*n).to_string(),
+                })
         })
         .collect()
 }
@@ -229,7 +239,7 @@ fn plant_step_ns(fmu: &[u8], flags: [bool; 3], steps: usize) -> Result<f64, Benc
     s.setup_experiment(0.0, steps as f64 * H)?;
     s.enter_initialization(0.0)?;
     s.exit_initialization(0.0)?;
-    let tau = vrs(&s, &crate::interface::TAU);
+    let tau = vrs(&s, &crate::interface::TAU)?;
     s.set_real(&tau, &TAU, 0.0)?;
     let t0 = Instant::now();
     for k in 0..steps {
@@ -251,8 +261,8 @@ fn controller_step_ns(fmu: &[u8], order: i32, steps: usize) -> Result<f64, Bench
     let x = Plant::new(PlantParams::default())
         .map_err(|e| BenchError::Monolithic(e.to_string()))?
         .initial_state();
-    let state = vrs(&s, &STATE);
-    let applied = vrs(&s, &APPLIED_TAU);
+    let state = vrs(&s, &STATE)?;
+    let applied = vrs(&s, &APPLIED_TAU)?;
     s.set_real(&state, x.as_slice(), 0.0)?;
     s.exit_initialization(0.0)?;
     let t0 = Instant::now();

@@ -12,6 +12,7 @@
 //! - [`fmu_tests!`]: the standard tests of an FMU crate in a few lines;
 //! - [`fuzz`]: call-sequence and blob fuzzers of any FMU's C ABI;
 //! - [`resources`]: many instances, flat memory, threads;
+//! - [`parameters`]: validation errors name the declared variable at fault;
 //! - [`blob`]: editing serialized FMU states as an attacker would.
 //!
 //! What may not live here: anything an FMU needs at run time (that is
@@ -25,6 +26,7 @@ pub mod conformance;
 pub mod driver;
 pub mod fuzz;
 mod loader;
+pub mod parameters;
 pub mod resources;
 
 use std::marker::PhantomData;

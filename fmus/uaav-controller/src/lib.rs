@@ -448,7 +448,9 @@ static INFO: ModelInfo<UaavController> = ModelInfo {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use fmi2_export::Causality;
+    use fmi2_export_testing::parameters::{
+        check_each_invalid_parameter_is_named, check_field_table, refused,
+    };
 
     /// The enumeration parameters, declared outside the lists: their
     /// setters store valid codes only, so validation never refuses them.
@@ -459,38 +461,9 @@ mod tests {
         "reference.mode",
     ];
 
-    /// The variable `name`, which must be declared.
-    fn declared(name: &str) -> &'static Variable<UaavController> {
-        VARIABLES
-            .iter()
-            .find(|v| v.name == name)
-            .unwrap_or_else(|| panic!("{name} is not declared"))
-    }
-
-    /// The name of the variable that validation refuses `m` for.
-    fn refused(m: &UaavController) -> &'static str {
-        let e = m.validate().expect_err("should be refused");
-        e.variable
-            .unwrap_or_else(|| panic!("no variable named: {e}"))
-    }
-
     #[test]
     fn every_parameter_but_the_enumerations_has_one_row_of_the_field_table() {
-        for v in VARIABLES
-            .iter()
-            .filter(|v| v.causality == Causality::Parameter)
-        {
-            let rows = FIELD_NAMES.iter().filter(|(_, n)| *n == v.name).count();
-            let expected = usize::from(!ENUMERATIONS.contains(&v.name));
-            assert_eq!(rows, expected, "{}", v.name);
-        }
-        for (i, (field, name)) in FIELD_NAMES.iter().enumerate() {
-            assert_eq!(declared(name).causality, Causality::Parameter, "{name}");
-            assert!(
-                FIELD_NAMES[..i].iter().all(|(f, _)| f != field),
-                "{field} twice"
-            );
-        }
+        check_field_table::<UaavController>(FIELD_NAMES, &ENUMERATIONS);
         // The paths are spelt as ParamError spells them, indices and the
         // nominal plant's prefix included.
         assert!(FIELD_NAMES.contains(&("limits.max[4]", "limits.M")));
@@ -505,19 +478,7 @@ mod tests {
     /// field path validation reports for it has its row in the table.
     #[test]
     fn a_parameter_made_invalid_is_refused_under_its_own_name() {
-        let mut checked = 0;
-        for &(field, name) in FIELD_NAMES {
-            let mut m = UaavController::default();
-            match declared(name).value {
-                Value::Real { set: Some(set), .. } => set(&mut m, f64::NAN),
-                Value::Integer { set: Some(set), .. } => set(&mut m, 0),
-                // Either value of a switch is valid.
-                Value::Boolean { .. } => continue,
-                _ => panic!("{name} ({field}): not a settable Real, Integer or Boolean"),
-            }
-            assert_eq!(refused(&m), name, "{field}");
-            checked += 1;
-        }
+        let checked = check_each_invalid_parameter_is_named::<UaavController>(FIELD_NAMES);
         assert!(checked >= 40, "only {checked} parameters checked");
     }
 

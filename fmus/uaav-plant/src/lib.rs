@@ -382,39 +382,13 @@ static INFO: ModelInfo<UaavPlant> = ModelInfo {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use fmi2_export::Causality;
-
-    /// The variable `name`, which must be declared.
-    fn declared(name: &str) -> &'static Variable<UaavPlant> {
-        VARIABLES
-            .iter()
-            .find(|v| v.name == name)
-            .unwrap_or_else(|| panic!("{name} is not declared"))
-    }
-
-    /// The name of the variable that validation refuses `m` for.
-    fn refused(m: &UaavPlant) -> &'static str {
-        let e = m.validate().expect_err("should be refused");
-        e.variable
-            .unwrap_or_else(|| panic!("no variable named: {e}"))
-    }
+    use fmi2_export_testing::parameters::{
+        check_each_invalid_parameter_is_named, check_field_table, refused,
+    };
 
     #[test]
     fn every_parameter_has_one_row_of_the_field_table() {
-        for v in VARIABLES
-            .iter()
-            .filter(|v| v.causality == Causality::Parameter)
-        {
-            let rows = FIELD_NAMES.iter().filter(|(_, n)| *n == v.name).count();
-            assert_eq!(rows, 1, "{}", v.name);
-        }
-        for (i, (field, name)) in FIELD_NAMES.iter().enumerate() {
-            assert_eq!(declared(name).causality, Causality::Parameter, "{name}");
-            assert!(
-                FIELD_NAMES[..i].iter().all(|(f, _)| f != field),
-                "{field} twice"
-            );
-        }
+        check_field_table::<UaavPlant>(FIELD_NAMES, &[]);
         // The paths are spelt as ParamError spells them, indices included.
         assert!(FIELD_NAMES.contains(&(
             "vehicle.linear_damping_water[2]",
@@ -428,19 +402,7 @@ mod tests {
     /// field path validation reports for it has its row in the table.
     #[test]
     fn a_parameter_made_invalid_is_refused_under_its_own_name() {
-        let mut checked = 0;
-        for &(field, name) in FIELD_NAMES {
-            let mut m = UaavPlant::default();
-            match declared(name).value {
-                Value::Real { set: Some(set), .. } => set(&mut m, f64::NAN),
-                Value::Integer { set: Some(set), .. } => set(&mut m, 0),
-                // Either value of a switch is valid.
-                Value::Boolean { .. } => continue,
-                _ => panic!("{name} ({field}): not a settable Real, Integer or Boolean"),
-            }
-            assert_eq!(refused(&m), name, "{field}");
-            checked += 1;
-        }
+        let checked = check_each_invalid_parameter_is_named::<UaavPlant>(FIELD_NAMES);
         assert!(checked >= 40, "only {checked} parameters checked");
     }
 
