@@ -465,3 +465,69 @@ fn assume_no_feedthrough_orders_a_declared_loop_and_warns() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("--assume-no-feedthrough c"), "{err}");
 }
+
+#[test]
+fn concurrent_runs_share_one_fmu_cache_and_match_a_run_without_it() {
+    let dir = scratch("fmu-cache");
+    let ssp = write_file(&dir, "chain.ssp", &chain_package());
+    let cache = dir.join("cache");
+    let run = |out: &str, cache_value: &std::ffi::OsStr| {
+        std::process::Command::new(master_common::uaav_exe())
+            .args(["run", "--quiet", "--stop", "0.2", "--out"])
+            .arg(dir.join(out))
+            .arg(&ssp)
+            .env("UAAV_FMU_CACHE", cache_value)
+            .spawn()
+            .expect("start uaav")
+    };
+    let reference = run("off", "off".as_ref()).wait().unwrap();
+    assert!(reference.success());
+    let children: Vec<_> = (0..4)
+        .map(|i| run(&format!("cached{i}"), cache.as_os_str()))
+        .collect();
+    for mut c in children {
+        assert!(c.wait().unwrap().success());
+    }
+    let want = std::fs::read(dir.join("off/results.csv")).unwrap();
+    for i in 0..4 {
+        let got = std::fs::read(dir.join(format!("cached{i}/results.csv"))).unwrap();
+        assert!(
+            got == want,
+            "run {i} with the cache differs from the run without it"
+        );
+    }
+    // One entry per FMU (Sine, Lag: the two lags share one), complete,
+    // nothing half-written left.
+    let mut names: Vec<String> = std::fs::read_dir(&cache)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names.len(), 2, "{names:?}");
+    for n in &names {
+        assert!(!n.starts_with('.'), "{names:?}");
+        assert!(cache.join(n).join("binaries").is_dir());
+    }
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("cached0/summary.json")).unwrap())
+            .unwrap();
+    assert!(s["load_time_s"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn an_unusable_fmu_cache_named_by_the_user_is_an_error() {
+    let dir = scratch("fmu-cache-bad");
+    let ssp = write_file(&dir, "chain.ssp", &chain_package());
+    let file = write_file(&dir, "a-file", b"x");
+    let out = std::process::Command::new(master_common::uaav_exe())
+        .args(["run", "--quiet", "--out"])
+        .arg(dir.join("out"))
+        .arg(&ssp)
+        .env("UAAV_FMU_CACHE", file.join("cache"))
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("a-file"), "{err}");
+    assert!(!dir.join("out/results.csv").exists());
+}

@@ -14,7 +14,6 @@
 
 use std::cell::RefCell;
 use std::ffi::CString;
-use std::io::Cursor;
 
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
@@ -23,6 +22,7 @@ use fmi::traits::FmiImport;
 
 use super::model::{Causality, ModelDescription, ModelDescriptionError, VarType};
 use super::runtime::RuntimeError;
+use super::unpack::{Claim, UnpackError};
 use super::MasterError;
 
 /// Why a component's FMU cannot be loaded (in [`MasterError::Load`], which
@@ -38,7 +38,10 @@ pub enum LoadError {
     /// The FMU has no Co-Simulation interface.
     #[error("the FMU has no Co-Simulation interface")]
     NoCoSimulation,
-    /// The `fmi` crate cannot extract the FMU or name its binary.
+    /// The archive cannot be unpacked.
+    #[error(transparent)]
+    Unpack(#[from] UnpackError),
+    /// The `fmi` crate cannot read the FMU or name its binary.
     #[error(transparent)]
     Import(#[from] fmi::Error),
     /// The binary cannot be made loadable (e.g. no Python runtime for a
@@ -127,12 +130,15 @@ pub struct Slave {
     /// The instance; declared first so that it is freed before the
     /// extracted FMU directory is removed.
     instance: InstanceCS,
-    /// The extracted FMU (its temporary directory lives as long as this).
+    /// The unpacked FMU (its temporary directory lives as long as this).
     _import: Fmi2Import,
     /// Component name in the system (also the FMI instance name).
     pub name: String,
     /// The FMU's modelDescription.xml.
     pub md: ModelDescription,
+    /// The claim on the cached binary; declared last so that it is released
+    /// after the library is unloaded.
+    _claim: Claim,
 }
 
 fn status_name(e: &Fmi2Error) -> String {
@@ -160,15 +166,32 @@ impl Slave {
         if md.cs_model_identifier.is_none() {
             return Err(failed(LoadError::NoCoSimulation));
         }
-        let import: Fmi2Import =
-            fmi::import::new(Cursor::new(bytes)).map_err(|e| failed(e.into()))?;
+        let unpacked = super::unpack::unpack(bytes, &super::unpack::Cache::from_env())
+            .map_err(|e| failed(e.into()))?;
+        let md_path = unpacked.dir.path().join("modelDescription.xml");
+        let xml = std::fs::read_to_string(&md_path).map_err(|source| {
+            failed(
+                UnpackError::Io {
+                    path: md_path.clone(),
+                    source,
+                }
+                .into(),
+            )
+        })?;
+        let mut claim = unpacked.claim;
+        let import = Fmi2Import::new(unpacked.dir, &xml).map_err(|e| failed(e.into()))?;
         let id = md.cs_model_identifier.as_deref().unwrap_or_default();
         let binary = import.shared_lib_path(id).map_err(|e| failed(e.into()))?;
-        let python = super::runtime::prepare(
+        let prepared = super::runtime::prepare(
             &import.archive_path().join(&binary),
             &binary.display().to_string(),
         )
         .map_err(|e| failed(e.into()))?;
+        let python = prepared.python;
+        if python.is_some() {
+            // Its library stays loaded for good (runtime::prepare).
+            claim.keep_loaded();
+        }
         take_messages();
         let instance = import
             .instantiate_cs(name, false, false)
@@ -188,11 +211,14 @@ impl Slave {
                 },
                 messages: take_messages(),
             })?;
+        // The fmi crate holds the library now.
+        drop(prepared);
         Ok(Self {
             instance,
             _import: import,
             name: name.into(),
             md,
+            _claim: claim,
         })
     }
 

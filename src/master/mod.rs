@@ -33,6 +33,7 @@ pub mod package;
 pub mod run;
 pub mod runtime;
 pub mod ssp;
+pub mod unpack;
 
 pub use run::{run, RunConfig, RunResult, Scheme, StartValue};
 

@@ -179,6 +179,9 @@ pub struct RunResult {
     pub wall_time_s: f64,
     /// Wall-clock time of the communication loop alone (s).
     pub loop_time_s: f64,
+    /// Wall-clock time from the start to every component instantiated:
+    /// reading the package, extracting and loading each FMU (s).
+    pub load_time_s: f64,
 }
 
 impl RunResult {
@@ -444,6 +447,7 @@ pub fn run(config: &RunConfig) -> Result<RunResult, MasterError> {
     for c in &structure.components {
         slaves.push(Slave::load(&c.name, &c.source, &ssp.files[&c.source])?);
     }
+    let load_time_s = wall.elapsed().as_secs_f64();
     let names: Vec<String> = slaves.iter().map(|s| s.name.clone()).collect();
     let mut warnings = Vec::new();
     for c in &config.assume_no_feedthrough {
@@ -732,5 +736,6 @@ pub fn run(config: &RunConfig) -> Result<RunResult, MasterError> {
         warnings,
         wall_time_s: wall.elapsed().as_secs_f64(),
         loop_time_s,
+        load_time_s,
     })
 }

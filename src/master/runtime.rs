@@ -415,11 +415,13 @@ fn initialize(lib: &libloading::os::unix::Library) -> Result<(), RuntimeError> {
 /// `binaries/linux64/X.so`) loadable by the `fmi` crate: checks that it
 /// exists, loads the Python runtime first if it needs one, and loads it
 /// once to report a failure as "cannot load …" with the loader's message.
-/// Returns the Python runtime when the binary uses one.
+/// Returns the Python runtime when the binary uses one, and the library
+/// loaded: hold it until the `fmi` crate has loaded the same file, so that
+/// the dynamic loader maps and relocates it once, not twice.
 /// A binary that uses Python stays loaded for the life of the process
 /// (unloading it would run its Python teardown while the runtime and other
 /// instances may still use it).
-pub fn prepare(path: &Path, shown: &str) -> Result<Option<&'static PythonRuntime>, RuntimeError> {
+pub fn prepare(path: &Path, shown: &str) -> Result<Prepared, RuntimeError> {
     let cannot_load = |e: &dyn std::fmt::Display| RuntimeError::CannotLoad {
         shown: shown.into(),
         reason: e.to_string(),
@@ -461,10 +463,25 @@ pub fn prepare(path: &Path, shown: &str) -> Result<Option<&'static PythonRuntime
     // its initializers are the FMU's own.
     let lib = unsafe { libloading::Library::new(path) }.map_err(|e| cannot_load(&e))?;
     if needs.is_empty() {
-        return Ok(None);
+        return Ok(Prepared {
+            python: None,
+            _loaded: Some(lib),
+        });
     }
     keep(lib);
-    python().map(Some)
+    Ok(Prepared {
+        python: Some(python()?),
+        _loaded: None,
+    })
+}
+
+/// What [`prepare`] found and holds.
+#[derive(Debug)]
+pub struct Prepared {
+    /// The Python runtime the binary uses, if any.
+    pub python: Option<&'static PythonRuntime>,
+    /// The binary, loaded (`None` when it is kept loaded for good).
+    _loaded: Option<libloading::Library>,
 }
 
 #[cfg(test)]
