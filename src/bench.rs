@@ -23,7 +23,10 @@
 //!   tool's loop, in its own process; its loop time alone);
 //! - when a pythonfmu plant is found: the loop with it in place of UaavPlant
 //!   (shorter: such a plant costs milliseconds per step), per step against
-//!   the FMU loop's per step.
+//!   the FMU loop's per step. `uaav bench` takes UaavPortPlant
+//!   (tests/thirdparty/uaav_port.py: UaavPlant's own physics in Python, the
+//!   same trajectory) when it finds it; the report names the plant
+//!   ([`Report::pythonfmu_plant`]).
 //!
 //! What cannot be measured (a missing example binary, no Python, no
 //! pythonfmu plant) is left out and named in [`Report::skipped`].
@@ -125,6 +128,9 @@ pub struct Report {
     pub waves_over_calm: Stat,
     /// The loop with the pythonfmu plant over the FMU loop, per step.
     pub speedup_vs_pythonfmu: Option<Stat>,
+    /// The file name of the pythonfmu plant of `speedup_vs_pythonfmu` and
+    /// `pythonfmu_loop_step_ns` (e.g. `UaavPortPlant.fmu`).
+    pub pythonfmu_plant: Option<String>,
     /// The closed loop driven from fmpy: its loop alone (s).
     pub fmpy_loop_s: Option<Stat>,
     /// The communication loop of `uaav run` (s).
@@ -484,6 +490,11 @@ pub fn bench(config: &BenchConfig) -> Result<Report, BenchError> {
         whole_run_ratio: opt(&whole),
         waves_over_calm: Stat::of(&waves_over_calm),
         speedup_vs_pythonfmu: opt(&speedup),
+        pythonfmu_plant: config
+            .pythonfmu_plant
+            .as_ref()
+            .and_then(|p| p.file_name())
+            .map(|n| n.to_string_lossy().into_owned()),
         fmpy_loop_s: opt(&fmpy),
         fmi_loop_s: Stat::of(&fmi_loop),
         monolithic_loop_s: Stat::of(&mono_loop),
@@ -550,6 +561,9 @@ pub fn table(r: &Report) -> String {
         "",
         1.0,
     );
+    if let (Some(_), Some(name)) = (&r.speedup_vs_pythonfmu, &r.pythonfmu_plant) {
+        s.push_str(&format!("  (the pythonfmu plant: {name})\n"));
+    }
     row(&mut s, "fmpy loop", r.fmpy_loop_s.as_ref(), "s", 1.0);
     row(
         &mut s,

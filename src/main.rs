@@ -70,8 +70,9 @@ struct BenchArgs {
     #[arg(long)]
     python: Option<PathBuf>,
     /// A pythonfmu plant FMU for the loop with it [default:
-    /// ThirdPartyPlant.fmu in ../thirdparty from this binary (tests/run
-    /// builds it); not measured when there is none].
+    /// UaavPortPlant.fmu (UaavPlant's physics in Python), else
+    /// ThirdPartyPlant.fmu, in ../thirdparty from this binary (tests/run
+    /// builds both); not measured when there is none].
     #[arg(long)]
     pythonfmu_plant: Option<PathBuf>,
 }
@@ -100,7 +101,10 @@ fn bench(args: BenchArgs) -> Result<(), Box<dyn std::error::Error>> {
             return Err(format!("--pythonfmu-plant {}: no such file", p.display()).into())
         }
         Some(p) => Some(p),
-        None => Some(exe_dir.join("../thirdparty/ThirdPartyPlant.fmu")).filter(|p| p.is_file()),
+        None => ["UaavPortPlant.fmu", "ThirdPartyPlant.fmu"]
+            .iter()
+            .map(|name| exe_dir.join("../thirdparty").join(name))
+            .find(|p| p.is_file()),
     };
     let config = uaav::bench::BenchConfig {
         ssp: uaav::paper::find_package(args.ssp.as_deref())?,

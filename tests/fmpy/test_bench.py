@@ -23,7 +23,7 @@ def report():
     p = subprocess.run(
         [str(UAAV), "bench", "--json", "--repeats", "5", "--steps", "200",
          "--ssp", str(FMU_DIR / "UaavClosedLoop.ssp"), "--python", sys.executable,
-         "--pythonfmu-plant", str(THIRD / "ThirdPartyPlant.fmu")],
+         "--pythonfmu-plant", str(THIRD / "UaavPortPlant.fmu")],
         capture_output=True, text=True, env=env, cwd=ROOT)
     assert p.returncode == 0, p.stderr
     print(p.stdout)
@@ -50,6 +50,8 @@ def test_every_figure_is_measured(report):
                 "monolithic_process_s", "pythonfmu_loop_step_ns", "fmi_loop_step_ns"):
         assert report[key] is not None, key
     assert report["rounds"] == 5
+    # The speedup is against the Python port of UaavPlant (tests/fmpy/test_uaav_port.py).
+    assert report["pythonfmu_plant"] == "UaavPortPlant.fmu"
     assert report["loop_steps"] == 2500
 
 
