@@ -16,7 +16,7 @@ writes three SVG figures (log–log, the default marked, the efficient frontier 
 
 The frontier of a set of (cost, error) points: the points that no other point beats in both.
 
-    /work/main/.venv/bin/python tools/plot_work_precision.py docs/data/work_precision.json docs/img
+    .venv/bin/python tools/plot_work_precision.py docs/data/work_precision.json docs/img
 """
 
 from __future__ import annotations
