@@ -11,7 +11,18 @@ round-off only (about 1e-11 measured). The bound below is the integrator's own t
 by even if a round-off difference flipped one step-size decision (each accepted step's local
 error is below atol + rtol |x|). A wrong term moves the trajectory far more (dropping the
 entry momentum, or the slices' ds^2/12 in the pitch added mass, moves the state by > 1e-4).
+
+Isolation. A pythonfmu FMU runs its Python model in the interpreter of the process that loads
+it; freeing it inside pytest's own interpreter crashed a later garbage collection (a
+segmentation fault after the other test files had run). Every use of the port therefore runs in
+a child Python process (this file run as a script), which reports back and ends with
+os._exit, before any teardown of the model's objects.
 """
+
+import json
+import os
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -75,9 +86,22 @@ def trajectory(path, name):
     return np.array(rows), np.array(phases)
 
 
+def child(*args):
+    """Runs this file as a script with `args` in a fresh Python process; returns its report
+    (the JSON of its last line of output) and everything it printed."""
+    p = subprocess.run([sys.executable, __file__, *map(str, args)], capture_output=True, text=True,
+                       timeout=300)
+    lines = p.stdout.strip().splitlines()
+    assert p.returncode == 0 and lines, f"child {args} failed ({p.returncode}):\n{p.stdout}\n{p.stderr}"
+    return json.loads(lines[-1]), p.stdout
+
+
 @pytest.fixture(scope="module")
-def runs(plant_fmu):
-    return trajectory(plant_fmu, "rust"), trajectory(port_fmu(), "port")
+def runs(plant_fmu, tmp_path_factory):
+    out = tmp_path_factory.mktemp("port") / "port.npz"
+    child("trajectory", port_fmu(), out)
+    with np.load(out) as port:
+        return trajectory(plant_fmu, "rust"), (port["rows"], port["phases"])
 
 
 def test_the_port_has_uaav_plants_interface(plant_fmu):
@@ -133,21 +157,22 @@ def test_the_port_computes_uaav_plants_trajectory(runs):
     assert (port[:, i("waveElevation")] == 0).all()
 
 
-@pytest.mark.parametrize("switch", ["waves.enabled", "wind.enabled"])
-def test_a_feature_the_port_lacks_is_refused_at_initialization(switch, capsys):
+def refused_at_initialization(switch):
+    """Child: the port with `switch` on fails fmi2ExitInitializationMode."""
     s = Slave(port_fmu(), "refused")
     f = s.fmu
     f.setBoolean([s.vr[switch]], [True])
     f.setupExperiment(startTime=0.0)
     f.enterInitializationMode()
-    with pytest.raises(Exception):
+    try:
         f.exitInitializationMode()
-    out = capsys.readouterr().out
-    assert f"invalid parameter {switch}" in out and "not implemented by this port" in out, out
-    f.freeInstance()
+        return {"refused": False}
+    except Exception as e:  # fmpy raises on fmi2Error
+        return {"refused": True, "error": str(e)}
 
 
-def test_wind_switched_on_after_initialization_fails_the_next_step(capsys):
+def refused_after_wind_on():
+    """Child: wind switched on after initialization fails the next fmi2DoStep."""
     s = Slave(port_fmu(), "wind later")
     f = s.fmu
     f.setupExperiment(startTime=0.0)
@@ -155,8 +180,44 @@ def test_wind_switched_on_after_initialization_fails_the_next_step(capsys):
     f.exitInitializationMode()
     f.doStep(0.0, STEP)
     f.setBoolean([s.vr["wind.enabled"]], [True])
-    with pytest.raises(Exception):
+    try:
         f.doStep(STEP, STEP)
-    out = capsys.readouterr().out
+        return {"refused": False}
+    except Exception as e:
+        return {"refused": True, "error": str(e)}
+
+
+@pytest.mark.parametrize("switch", ["waves.enabled", "wind.enabled"])
+def test_a_feature_the_port_lacks_is_refused_at_initialization(switch):
+    report, out = child("refuse", switch)
+    assert report["refused"], out
+    assert f"invalid parameter {switch}" in out and "not implemented by this port" in out, out
+
+
+def test_wind_switched_on_after_initialization_fails_the_next_step():
+    report, out = child("wind-later")
+    assert report["refused"], out
     assert "wind.enabled" in out and "not implemented by this port" in out, out
-    f.freeInstance()
+
+
+def main(argv):
+    """The child process: one use of the port, its report as JSON on the last line."""
+    kind = argv[0]
+    if kind == "trajectory":
+        rows, phases = trajectory(argv[1], "port")
+        np.savez(argv[2], rows=rows, phases=phases)
+        report = {"rows": len(rows)}
+    elif kind == "refuse":
+        report = refused_at_initialization(argv[1])
+    elif kind == "wind-later":
+        report = refused_after_wind_on()
+    else:
+        raise SystemExit(f"unknown child task {kind}")
+    print(json.dumps(report), flush=True)
+    sys.stderr.flush()
+    # No teardown of the model's Python objects (module doc).
+    os._exit(0)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
