@@ -425,15 +425,21 @@ fn evaluation_key(t: f64, x: &State, external: &ReferenceSample, sample: Sample)
         Sample::Measured { applied: None } => (1, Vector6::zeros()),
         Sample::Held => (0, Vector6::zeros()),
     };
-    let values = std::iter::once(t)
-        .chain(x.iter().copied())
-        .chain(external.x1d.iter().copied())
-        .chain(external.dx1d.iter().copied())
-        .chain(external.ddx1d.iter().copied())
-        .chain(applied.iter().copied());
-    for (slot, v) in k.iter_mut().zip(values) {
-        *slot = v.to_bits();
+    k[0] = t.to_bits();
+    let mut at = 1;
+    for part in [
+        x.as_slice(),
+        external.x1d.as_slice(),
+        external.dx1d.as_slice(),
+        external.ddx1d.as_slice(),
+        applied.as_slice(),
+    ] {
+        for (slot, v) in k[at..at + part.len()].iter_mut().zip(part) {
+            *slot = v.to_bits();
+        }
+        at += part.len();
     }
+    debug_assert_eq!(at, 31);
     k[31] = kind;
     k
 }

@@ -50,9 +50,10 @@ fn write_number(s: &mut String, x: f64) {
     let mut buffer = zmij::Buffer::new();
     let text = buffer.format_finite(x);
     let positional = (1e-5..1e16).contains(&x.abs());
-    if positional && !text.contains('e') {
-        // zmij lays out 1e-5 ≤ |x| < 1e16 positionally too, integers with
-        // a ".0" that core::fmt leaves out.
+    // zmij lays out a decimal exponent of −5 to 15 positionally too, with a
+    // ".0" on integers that core::fmt leaves out; only just below 1e16 can
+    // the shortest digits round up to the exponent 16.
+    if positional && (x.abs() < 9e15 || !text.contains('e')) {
         s.push_str(text.strip_suffix(".0").unwrap_or(text));
         return;
     }
