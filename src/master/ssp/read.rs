@@ -37,7 +37,9 @@ impl Ssp {
                 continue;
             }
             let name = f.name().map_err(archive_err)?.to_string();
-            let mut data = Vec::new();
+            // Sized up front (the central directory's size, capped against
+            // a forged one): no regrowing copies of an FMU's bytes.
+            let mut data = Vec::with_capacity((f.size() as usize).min(1 << 28));
             f.read_to_end(&mut data).map_err(archive_err)?;
             if name == SSD_FILE {
                 ssd = Some(data);
