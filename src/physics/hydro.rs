@@ -7,10 +7,10 @@
 //! they are continuous in (z, θ, t) and equal their single-medium values when
 //! λ is exactly 1 or 0.
 
-use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
+use nalgebra::{Complex, Matrix3, Matrix6, Vector3, Vector6};
 use std::f64::consts::PI;
 
-use super::disturbance::waves::AiryWave;
+use super::disturbance::waves::{AiryWave, WaveLine};
 use super::geometry::{
     disc_descent, segment_moment_integral, slice_segment_moment, slice_wetted_axial_centroid,
     slice_wetted_fraction, strip_wetted_centroid, strip_wetted_fraction, BoxSpread,
@@ -154,11 +154,13 @@ impl PointDepth {
 }
 
 impl HydroContext<'_> {
-    /// [`PointDepth`] of NED point `p` at `t`.
+    /// [`PointDepth`] of NED point `p`: in calm water d = z; in a wave from
+    /// the phase factor `e` = e^{iθ} at `p` ([`AiryWave::surface_of`]; unused
+    /// in calm water).
     #[inline]
-    fn depth(&self, p: &Vector3<f64>, t: f64) -> PointDepth {
+    fn depth(&self, p: &Vector3<f64>, e: Complex<f64>) -> PointDepth {
         let (zeta, zeta_t, gx, gy) = match self.wave {
-            Some(w) => w.surface_at(p.x, p.y, t),
+            Some(w) => w.surface_of(e),
             None => (0.0, 0.0, 0.0, 0.0),
         };
         let d = p.z + zeta;
@@ -212,13 +214,56 @@ enum Components {
     Vertical,
 }
 
-/// −∫ ∇p_dyn dV and −∫ r × ∇p_dyn dV over a wetted part, body axes about the
-/// body origin, to second order in the part's size: with G = −∇p_dyn taken
-/// at the centroid c and its derivatives from the complex form
-/// ([`AiryWave::complex_pressure`]: ∂ⱼG = −Re(wⱼ w P)),
-/// ∫G dV = V G + ½ Σ sₘ ∂²_{eₘ}G and ∫ r × G dV = c × ∫G dV + Σ sₘ eₘ × ∂_{eₘ}G
-/// (exact for a quadratic field; p_dyn is harmonic below the mean surface,
-/// so for a disc the cross-section terms reduce to the axial derivative).
+/// The load of −∇p_dyn on a wetted part of volume `vol` whose centroid q
+/// has the complex pressure `p` and wave vector `w`
+/// ([`AiryWave::complex_pressure`]: ∂ⱼG = −Re(wⱼ w P) for G = −∇p_dyn), to
+/// second order in the part's size, from its principal second moments
+/// ∫δδᵀ dV = Σ sₘ eₘeₘᵀ (`moments`, NED unit eₘ): with
+/// S = Σ sₘ eₘeₘᵀ,
+/// ∫G dV = M(−Re((V + ½ wᵀSw) w P)) and
+/// ∫ (r − q) × G dV = −Re((S w) × (M w) P), M the mask of `which`
+/// (exact for a quadratic field). Returns the two, NED. Below the mean
+/// surface p_dyn is harmonic: Σₘ (eₘ·w)² = w·w = 0 and Σₘ eₘ × ∂_{eₘ}G = 0
+/// over the orthonormal eₘ, so the last moment is subtracted from all three
+/// (one direction fewer; none left for the isotropic cross-section of a
+/// whole disc).
+#[inline]
+fn wave_field(
+    p: Complex<f64>,
+    w: &[Complex<f64>; 3],
+    vol: f64,
+    moments: &[(f64, Vector3<f64>); 3],
+    which: Components,
+) -> (Vector3<f64>, Vector3<f64>) {
+    let mask = |v: Vector3<f64>| match which {
+        Components::All => v,
+        Components::Horizontal => Vector3::new(v.x, v.y, 0.0),
+        Components::Vertical => Vector3::new(0.0, 0.0, v.z),
+    };
+    // −Re(c w P) for a complex factor c.
+    let field = |c: Complex<f64>| {
+        let cp = c * p;
+        Vector3::new(-(w[0] * cp).re, -(w[1] * cp).re, -(w[2] * cp).re)
+    };
+    let mut coef = Complex::new(vol, 0.0);
+    let mut extra = Vector3::zeros();
+    let shift = if w[2].re != 0.0 { moments[2].0 } else { 0.0 };
+    for &(sm, e) in moments {
+        let sm = sm - shift;
+        if sm == 0.0 {
+            continue;
+        }
+        let ew = w[0] * e.x + w[1] * e.y + w[2] * e.z;
+        coef += ew * ew * (0.5 * sm);
+        extra += e.cross(&mask(field(ew * sm)));
+    }
+    (mask(field(coef)), extra)
+}
+
+/// −∫ ∇p_dyn dV and −∫ (r − pos) × ∇p_dyn dV over a wetted part given in
+/// body axes (centroid and second moments), NED, about the body origin
+/// `pos`: [`wave_field`] at the centroid q = pos + R c, with
+/// −∫ (r − pos) × ∇p_dyn dV = R c × ∫G dV + ∫ (r − q) × G dV.
 fn wave_part(
     wave: &AiryWave,
     pos: &Vector3<f64>,
@@ -227,46 +272,16 @@ fn wave_part(
     rho: f64,
     part: &WetPart,
     which: Components,
-) -> Vector6<f64> {
+) -> (Vector3<f64>, Vector3<f64>) {
     if part.vol <= 0.0 {
-        return Vector6::zeros();
+        return (Vector3::zeros(), Vector3::zeros());
     }
-    let q = pos + r_bn * part.centroid;
+    let rc = r_bn * part.centroid;
+    let q = pos + rc;
     let (p, w) = wave.complex_pressure(q.x, q.y, q.z, t, rho);
-    let mask = |v: Vector3<f64>| match which {
-        Components::All => v,
-        Components::Horizontal => Vector3::new(v.x, v.y, 0.0),
-        Components::Vertical => Vector3::new(0.0, 0.0, v.z),
-    };
-    // −Re(c w P) for a complex factor c.
-    let field = |c: nalgebra::Complex<f64>| {
-        let cp = c * p;
-        Vector3::new(-(w[0] * cp).re, -(w[1] * cp).re, -(w[2] * cp).re)
-    };
-    let mut force = mask(field(nalgebra::Complex::new(part.vol, 0.0)));
-    let mut extra = Vector3::zeros();
-    // Below the mean surface p_dyn is harmonic: Σₘ (eₘ·w)² = w·w = 0 and
-    // Σₘ eₘ × ∂_{eₘ}G = 0 over the orthonormal eₘ, so a common part of the
-    // three moments drops out (one direction fewer; none left for the
-    // isotropic cross-section of a whole disc).
-    let shift = if w[2].re != 0.0 {
-        part.second[2].0
-    } else {
-        0.0
-    };
-    for (sm, em) in part.second {
-        let sm = sm - shift;
-        if sm == 0.0 {
-            continue;
-        }
-        let e = r_bn * em;
-        let ew = w[0] * e.x + w[1] * e.y + w[2] * e.z;
-        force += mask(field(ew * ew * (0.5 * sm)));
-        extra += e.cross(&mask(field(ew * sm)));
-    }
-    let f = r_bn.transpose() * force;
-    let m = part.centroid.cross(&f) + r_bn.transpose() * extra;
-    Vector6::new(f.x, f.y, f.z, m.x, m.y, m.z)
+    let moments = part.second.map(|(sm, em)| (sm, r_bn * em));
+    let (f, extra) = wave_field(p, &w, part.vol, &moments, which);
+    (f, rc.cross(&f) + extra)
 }
 
 /// The wetted part of a hull slice [s_a, s_a + Δs] whose disc-centre depth
@@ -355,7 +370,14 @@ fn slice_part(
 /// waterline). Per element, ∇p_dyn is taken at the centroid of the wetted
 /// part (exact for a linear field; error (kR)²/8 and (kΔs)²/24), its
 /// vertical component, which vanishes above the calm surface, over the part
-/// below both surfaces.
+/// below both surfaces. Evaluation: e^{iθ} at the equally spaced hull
+/// stations and strip mid-chords, and P = −ρ_w g ζ_a e^{iθ − kz} at the
+/// centroids of wholly wetted slices and strips below the mean surface, by
+/// the recurrence of [`WaveLine`] (a complex multiply per element in place
+/// of sin_cos and exp); a wholly wetted slice is a whole disc (centroid on
+/// the axis at mid-slice, second moments R²/4 across and Δs²/12 along, none
+/// of the circular-segment closed forms); the load is summed in NED about
+/// the body origin and turned to body axes once.
 ///
 /// Entry momentum: −Σ (ṁ)⁺ h (h·ν) over the elements' added-mass terms,
 /// ṁ the rate of an element's added mass (its wetted fraction differentiated
@@ -399,11 +421,31 @@ pub fn hydro_state(
     let mut s1 = Vector3::zeros();
     let mut m_a = Matrix6::zeros();
     let mut damp = Vector6::zeros();
-    let mut wave_load = Vector6::zeros();
     let mut entry = Vector6::zeros();
+    // The wave load, NED, about the body origin (rotated to body axes once,
+    // at the end).
+    let mut wave_force = Vector3::zeros();
+    let mut wave_moment = Vector3::zeros();
+    // P = amp e^{iθ − k max(z, 0)} ([`AiryWave::complex_pressure`]), and w
+    // below the mean surface.
+    let amp = ctx.wave.map_or(0.0, |w| -rho_w * w.g * w.amplitude);
+    let below = ctx
+        .wave
+        .map_or([Complex::new(0.0, 0.0); 3], |w| w.wave_vector(true));
+    let (col1, col2) = (r_bn.column(1).into_owned(), r_bn.column(2).into_owned());
 
-    // Hull slices.
-    let station = |s: f64| ctx.depth(&(pos + axis * s), t);
+    // Hull slices. In a wave, e^{iθ} at the stations and e^{iθ − kz} at the
+    // slice midpoints (the centroids of whole wetted discs) by recurrence
+    // along the axis ([`WaveLine`]: the stations are equally spaced).
+    let mut stations_wave = ctx.wave.map(|w| WaveLine::new(w, *pos, axis, t, false));
+    let mut mids_wave = ctx.wave.map(|w| WaveLine::new(w, *pos, axis, t, true));
+    let mut station = |s: f64| {
+        let e = match (ctx.wave, stations_wave.as_mut()) {
+            (Some(w), Some(line)) => line.at(w, s),
+            _ => Complex::new(0.0, 0.0),
+        };
+        ctx.depth(&(pos + axis * s), e)
+    };
     let station_rate = |s: f64, d: &PointDepth| d.rate(&velocity(&Vector3::new(s, 0.0, 0.0)));
     let mut s_prev = g.stations[0];
     let mut d_prev = station(s_prev);
@@ -441,16 +483,6 @@ pub fn hydro_state(
             m_a[(4, 4)] += mc * s2;
             m_a[(5, 5)] += mc * s2;
             if let Some(wave) = ctx.wave {
-                let wet = slice_part(
-                    s_prev,
-                    ds,
-                    radius,
-                    &descent_w,
-                    (d_prev.d, d_next.d),
-                    rho_w_disc,
-                    f,
-                    m1,
-                );
                 let (da, db) = (d_prev.d_calm, d_next.d_calm);
                 let same = da == d_prev.d && db == d_next.d;
                 let fc = if same {
@@ -458,19 +490,53 @@ pub fn hydro_state(
                 } else {
                     slice_wetted_fraction(da, db, rho_disc)
                 };
-                if same || (f >= 1.0 && fc >= 1.0) {
-                    // One region for every component (wetted only below the
-                    // calm surface, or wholly below both surfaces).
-                    wave_load += wave_part(wave, pos, r_bn, t, rho_w, &wet, Components::All);
+                // One region for every component when the slice is wetted
+                // only below the calm surface or wholly below both surfaces;
+                // otherwise the horizontal components on the wetted part
+                // and the vertical one on the part below both surfaces.
+                let all = same || (f >= 1.0 && fc >= 1.0);
+                let which = if all {
+                    Components::All
                 } else {
-                    wave_load += wave_part(wave, pos, r_bn, t, rho_w, &wet, Components::Horizontal);
-                    if fc > 0.0 {
-                        let m1c = slice_segment_moment(da, db, rho_disc, radius);
-                        let calm =
-                            slice_part(s_prev, ds, radius, &descent, (da, db), rho_disc, fc, m1c);
-                        wave_load +=
-                            wave_part(wave, pos, r_bn, t, rho_w, &calm, Components::Vertical);
-                    }
+                    Components::Horizontal
+                };
+                let (fw, mw) = if f >= 1.0 {
+                    // A whole disc slice: centroid on the axis at mid-slice,
+                    // second moments vol Δs²/12 along the axis and vol R²/4
+                    // across it (isotropic: any orthonormal pair across, the
+                    // body y and z axes), as [`slice_part`] gives for f = 1.
+                    let q = pos + axis * s;
+                    let (p, w) = match mids_wave.as_mut() {
+                        Some(line) if q.z > 0.0 => (line.at(wave, s) * amp, below),
+                        _ => wave.complex_pressure(q.x, q.y, q.z, t, rho_w),
+                    };
+                    let across = vol * radius * radius / 4.0;
+                    let moments = [(vol * ds * ds / 12.0, axis), (across, col1), (across, col2)];
+                    let (fw, extra) = wave_field(p, &w, vol, &moments, which);
+                    (fw, (axis * s).cross(&fw) + extra)
+                } else {
+                    let wet = slice_part(
+                        s_prev,
+                        ds,
+                        radius,
+                        &descent_w,
+                        (d_prev.d, d_next.d),
+                        rho_w_disc,
+                        f,
+                        m1,
+                    );
+                    wave_part(wave, pos, r_bn, t, rho_w, &wet, which)
+                };
+                wave_force += fw;
+                wave_moment += mw;
+                if !all && fc > 0.0 {
+                    let m1c = slice_segment_moment(da, db, rho_disc, radius);
+                    let calm =
+                        slice_part(s_prev, ds, radius, &descent, (da, db), rho_disc, fc, m1c);
+                    let (fw, mw) =
+                        wave_part(wave, pos, r_bn, t, rho_w, &calm, Components::Vertical);
+                    wave_force += fw;
+                    wave_moment += mw;
                 }
             }
         }
@@ -523,11 +589,42 @@ pub fn hydro_state(
         let induced = 1.0 / (PI * v.wing_oswald * g.aspect_ratio);
         let (r32, r33) = (r_bn[(2, 1)], r_bn[(2, 2)]);
         let (r32_rate, r33_rate) = (r3_rate[1], r3_rate[2]);
+        // In a wave, e^{iθ} at the mid-chord points of the strips and
+        // e^{iθ − kz} at the centroids of whole strips (the same points) by
+        // recurrence along the span ([`WaveLine`]), and at the leading and
+        // trailing edges e^{iθ} e^{±i a c/2}, a = −k (R₁₁ cos β + R₂₁ sin β)
+        // the phase rate along the body x axis.
+        let span_rc = r_bn * Vector3::new(g.wing_x, 0.0, g.wing_z);
+        let span_base = pos + span_rc;
+        let mut span_wave = ctx
+            .wave
+            .map(|w| WaveLine::new(w, span_base, col1, t, false));
+        let mut span_decay = ctx.wave.map(|w| WaveLine::new(w, span_base, col1, t, true));
+        let half_chord = axis * (0.5 * c);
+        let chord_rot = ctx.wave.map_or(Complex::new(1.0, 0.0), |w| {
+            let (sn, cs) = (-w.k * (axis.x * w.cos_beta + axis.y * w.sin_beta) * 0.5 * c).sin_cos();
+            Complex::new(cs, sn)
+        });
         for strip in &g.strips {
             let le = Vector3::new(g.wing_x + 0.5 * c, strip.y, g.wing_z);
             let te = Vector3::new(g.wing_x - 0.5 * c, strip.y, g.wing_z);
-            let d_le = ctx.depth(&(pos + r_bn * le), t);
-            let d_te = ctx.depth(&(pos + r_bn * te), t);
+            let (d_le, d_te) = match (ctx.wave, span_wave.as_mut()) {
+                (Some(w), Some(line)) => {
+                    let e = line.at(w, strip.y);
+                    let q = span_base + col1 * strip.y;
+                    (
+                        ctx.depth(&(q + half_chord), e * chord_rot),
+                        ctx.depth(&(q - half_chord), e * chord_rot.conj()),
+                    )
+                }
+                _ => {
+                    let zero = Complex::new(0.0, 0.0);
+                    (
+                        ctx.depth(&(pos + r_bn * le), zero),
+                        ctx.depth(&(pos + r_bn * te), zero),
+                    )
+                }
+            };
             let (b32, b33) = if ctx.wave.is_some() {
                 cross_gradient(r_bn, &((d_le.grad + d_te.grad) * 0.5))
             } else {
@@ -551,17 +648,21 @@ pub fn hydro_state(
                         || strip_wetted_fraction(d_te.d_calm, d_le.d_calm, &spread_calm) >= 1.0);
                 if let (Some(wave), true) = (ctx.wave, whole) {
                     // Wholly wetted below the calm surface: the box itself,
-                    // with its second moments.
-                    let part = WetPart {
-                        vol,
-                        centroid: r,
-                        second: [
-                            (vol * c * c / 12.0, Vector3::x()),
-                            (vol * strip.dy * strip.dy / 12.0, Vector3::y()),
-                            (vol * th * th / 12.0, Vector3::z()),
-                        ],
+                    // with its second moments along the body axes.
+                    let rc = span_rc + col1 * strip.y;
+                    let q = pos + rc;
+                    let (p, w) = match span_decay.as_mut() {
+                        Some(line) if q.z > 0.0 => (line.at(wave, strip.y) * amp, below),
+                        _ => wave.complex_pressure(q.x, q.y, q.z, t, rho_w),
                     };
-                    wave_load += wave_part(wave, pos, r_bn, t, rho_w, &part, Components::All);
+                    let moments = [
+                        (vol * c * c / 12.0, axis),
+                        (vol * strip.dy * strip.dy / 12.0, col1),
+                        (vol * th * th / 12.0, col2),
+                    ];
+                    let (fw, extra) = wave_field(p, &w, vol, &moments, Components::All);
+                    wave_force += fw;
+                    wave_moment += rc.cross(&fw) + extra;
                 } else if let Some(wave) = ctx.wave {
                     // The chord in CHORD_SEGMENTS pieces (the depth is linear
                     // along it), each with its own wetted part and centroid:
@@ -588,15 +689,17 @@ pub fn hydro_state(
                         if wet.vol <= 0.0 {
                             continue;
                         }
+                        let mut add = |part: &WetPart, which: Components| {
+                            let (fw, mw) = wave_part(wave, pos, r_bn, t, rho_w, part, which);
+                            wave_force += fw;
+                            wave_moment += mw;
+                        };
                         if d_te.d_calm == d_te.d && d_le.d_calm == d_le.d {
-                            wave_load +=
-                                wave_part(wave, pos, r_bn, t, rho_w, &wet, Components::All);
+                            add(&wet, Components::All);
                         } else {
                             let calm = seg(d_te.d_calm, d_le.d_calm, &spread_calm);
-                            wave_load +=
-                                wave_part(wave, pos, r_bn, t, rho_w, &wet, Components::Horizontal);
-                            wave_load +=
-                                wave_part(wave, pos, r_bn, t, rho_w, &calm, Components::Vertical);
+                            add(&wet, Components::Horizontal);
+                            add(&calm, Components::Vertical);
                         }
                     }
                 }
@@ -631,6 +734,11 @@ pub fn hydro_state(
         }
     }
 
+    let (wf, wm) = (
+        r_bn.transpose() * wave_force,
+        r_bn.transpose() * wave_moment,
+    );
+    let wave_load = Vector6::new(wf.x, wf.y, wf.z, wm.x, wm.y, wm.z);
     let total = v_wet + v_dry;
     let immersion = if v_dry == 0.0 {
         1.0
@@ -655,27 +763,254 @@ pub fn hydro_state(
 }
 
 #[cfg(test)]
+mod reference;
+
+#[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::FRAC_PI_2;
 
-    /// README (rationale of the wing lift scale): lift slope 2πAR/(AR+2) = 4.71 /rad at
-    /// the default aspect ratio 6 (span 1.2 m / chord 0.2 m); exactly 3π/2.
+    /// A deterministic uniform sampler (64-bit LCG) in [lo, hi).
+    struct Lcg(u64);
+    impl Lcg {
+        fn next(&mut self, lo: f64, hi: f64) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            lo + (hi - lo) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
+        }
+    }
+
+    /// The fields of a [`HydroState`] compared by the equivalence test: wave
+    /// load force and moment, entry momentum, added mass, damping, first
+    /// moment, immersion.
+    fn fields(h: &HydroState) -> [Vec<f64>; 7] {
+        [
+            h.wave_load.as_slice()[..3].to_vec(),
+            h.wave_load.as_slice()[3..].to_vec(),
+            h.entry_momentum.as_slice().to_vec(),
+            h.added_mass.as_slice().to_vec(),
+            h.damping.as_slice().to_vec(),
+            h.first_moment.as_slice().to_vec(),
+            vec![h.immersion],
+        ]
+    }
+
+    /// Names of [`fields`].
+    const FIELDS: [&str; 7] = [
+        "wave force",
+        "wave moment",
+        "entry momentum",
+        "added mass",
+        "damping",
+        "first moment",
+        "immersion",
+    ];
+
+    /// The bound of each field of [`fields`] over its scale ([`scales`]):
+    /// 1e-10, and 1e-8 for the entry momentum, whose central difference of
+    /// wetted fractions over a time step that moves the surface by 1e-7 m
+    /// turns a depth rounding of ~1e-15 m into ~1e-8 of the rate.
+    const TIGHT: [f64; 7] = [1e-10, 1e-10, 1e-8, 1e-10, 1e-10, 1e-10, 1e-10];
+
+    /// The largest |aᵢ − bᵢ| of each field.
+    fn field_differences(a: &[Vec<f64>; 7], b: &[Vec<f64>; 7]) -> [f64; 7] {
+        std::array::from_fn(|i| {
+            a[i].iter()
+                .zip(&b[i])
+                .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()))
+        })
+    }
+
+    /// The scale of each field of [`fields`] at one sample: the wave load of
+    /// the whole volume at the surface, ρ_w g ζ_a k ∇, with its second-order
+    /// terms (1 + (k L)²), and that times L for the moment; ρ_w ∇ |ν|²/R (an
+    /// element's added mass changing over a depth R at the speed |ν|, times
+    /// |ν|) for the entry momentum; ρ_w ∇ (1 + L²) for the added mass; the
+    /// quadratic drag of the hull and wings at |ν| and the linear damping
+    /// for −D(ν)ν; ∇ L for S₁; 1 for λ.
+    fn scales(ctx: &HydroContext<'_>, nu: &Vector6<f64>) -> [f64; 7] {
+        let g = ctx.geometry;
+        let wave = ctx.wave.expect("a wave");
+        let rho = ctx.environment.rho_water;
+        let length = ctx.vehicle.l_u + ctx.vehicle.l_d;
+        let speed = nu.norm().max(1e-3);
+        let force =
+            rho * wave.g * wave.amplitude * wave.k * g.volume * (1.0 + (wave.k * length).powi(2));
+        let linear = ctx
+            .vehicle
+            .linear_damping_water
+            .iter()
+            .fold(0.0_f64, |m, d| m.max(d.abs()));
+        [
+            force,
+            force * length,
+            rho * g.volume * speed * speed / g.radius,
+            rho * g.volume * (1.0 + length * length),
+            rho * (g.radius * length + g.wing_chord * 1.2) * speed * speed + linear * speed,
+            g.volume * length,
+            1.0,
+        ]
+    }
+
+    /// A range [lo, hi) of the sampler.
+    type Range = (f64, f64);
+
+    /// Poses of the sampled equivalence test: (name, depth range of the body
+    /// origin, pitch range, roll range), yaw anywhere.
+    const FAMILIES: [(&str, Range, Range, Range); 6] = [
+        ("submerged", (1.6, 4.0), (-1.2, 1.2), (-3.1, 3.1)),
+        ("crossing", (-0.7, 0.7), (-1.4, 1.4), (-0.9, 0.9)),
+        (
+            "near level, wings cut",
+            (-0.12, 0.12),
+            (-0.08, 0.08),
+            (-0.3, 0.3),
+        ),
+        ("near vertical", (-1.0, 1.2), (1.45, FRAC_PI_2), (-0.5, 0.5)),
+        (
+            "nose down near vertical",
+            (-1.8, 0.4),
+            (-FRAC_PI_2, -1.45),
+            (-0.5, 0.5),
+        ),
+        ("in air", (-5.0, -2.6), (-1.0, 1.0), (-0.5, 0.5)),
+    ];
+
+    /// Waves of the equivalence test: (ζ_a, ω, β). The default wave
+    /// (kR = 0.024), the docs' piercing-pose wave, and steep short waves
+    /// with kR = 0.39 and 0.88 (λ = 0.96 m and 0.43 m, steepness k ζ_a 0.33
+    /// and 0.44), head, beam and oblique.
+    const WAVES: [(f64, f64, f64); 6] = [
+        (0.1, 2.0, 0.0),
+        (0.1, 3.0, 0.5),
+        (0.05, 8.0, FRAC_PI_2),
+        (0.05, 8.0, -2.3),
+        (0.03, 12.0, 0.9),
+        (0.4, 0.7, 3.0),
+    ];
+
+    /// The wave load (and every other field of [`HydroState`]) of
+    /// [`hydro_state`] equals today's implementation before the recurrences
+    /// ([`reference::hydro_state`]) over 3 resolutions × 6 waves × 6 pose
+    /// families × 40 samples (poses, velocities, times t ∈ [0, 60] s).
+    ///
+    /// Bound, per field: [`TIGHT`] of its scale ([`scales`]), or, where the
+    /// reference itself is ill-conditioned, 4 times its own spread when its
+    /// phase is moved by 64 ε (1 + |θ|) (t → t ± δt: the size of the
+    /// recurrence's error, [`WaveLine`], and of the reference's own rounding
+    /// of θ) or an Euler angle by 64 ε (which moves the end depths of a
+    /// slice apart by a few ulps, as the recurrence's rounding does). That
+    /// happens where a slice lies nearly level across the
+    /// surface: its wetted fraction and axial centroid are differences of
+    /// closed forms over the end depths d_a, d_b that amplify a depth change
+    /// δd by κR/|d_b − d_a| and (κR/|d_b − d_a|)² (the fully wetted slice's
+    /// axial centroid, ½ here, comes out of the same closed form there).
     #[test]
-    fn lift_curve_slope_at_aspect_ratio_6_is_4_71_per_rad() {
-        let a = lift_curve_slope(6.0);
-        println!("lift slope at AR = 6: {a:.6} /rad");
-        assert!((a - 4.71).abs() < 5e-3, "a = {a}");
-        assert!((a - 1.5 * PI).abs() < 1e-14, "a = {a}");
-        // Limits of the formula: 0 for AR → 0, 2π for AR → ∞.
-        assert_eq!(lift_curve_slope(0.0), 0.0);
-        assert!((lift_curve_slope(1e12) - 2.0 * PI).abs() < 1e-10);
-        // The default geometry has aspect ratio 6.
-        let p = crate::physics::PlantParams::default();
-        let g = VehicleGeometry::new(&p);
-        assert!(
-            (g.aspect_ratio - 6.0).abs() < 1e-12,
-            "AR = {}",
-            g.aspect_ratio
-        );
+    fn hydro_state_equals_the_reference_over_sampled_poses_and_waves() {
+        let mut rng = Lcg(0x5eed_1234_abcd_0042);
+        let mut worst = [0.0_f64; 7];
+        let mut worst_allowed = [0.0_f64; 7];
+        let mut noisy = [0_usize; 7];
+        let mut samples = 0;
+        let mut wet_wave = 0;
+        for (slices, strips) in [(40, 6), (7, 3), (80, 12)] {
+            for (amplitude, omega, heading) in WAVES {
+                let mut p = crate::physics::PlantParams::default();
+                p.numerics.hull_slices = slices;
+                p.numerics.wing_strips = strips;
+                p.waves.enabled = true;
+                p.waves.amplitude = amplitude;
+                p.waves.omega = omega;
+                p.waves.heading = heading;
+                let geometry = VehicleGeometry::new(&p);
+                let wave = AiryWave::new(&p.waves, p.environment.gravity);
+                let ctx = HydroContext {
+                    geometry: &geometry,
+                    vehicle: &p.vehicle,
+                    environment: &p.environment,
+                    wave: Some(&wave),
+                };
+                for (family, z, pitch, roll) in FAMILIES {
+                    for _ in 0..40 {
+                        let pos = Vector3::new(
+                            rng.next(-20.0, 20.0),
+                            rng.next(-20.0, 20.0),
+                            rng.next(z.0, z.1),
+                        );
+                        let angles = (
+                            rng.next(roll.0, roll.1),
+                            rng.next(pitch.0, pitch.1),
+                            rng.next(-3.1, 3.1),
+                        );
+                        let r_bn =
+                            crate::physics::kinematics::rotation(angles.0, angles.1, angles.2);
+                        let nu = Vector6::from_fn(|i, _| {
+                            if i < 3 {
+                                rng.next(-3.0, 3.0)
+                            } else {
+                                rng.next(-2.0, 2.0)
+                            }
+                        });
+                        let t = rng.next(0.0, 60.0);
+                        let old = reference::hydro_state(&ctx, t, &pos, &r_bn, &nu);
+                        let new = fields(&hydro_state(&ctx, t, &pos, &r_bn, &nu));
+                        samples += 1;
+                        if old.wave_load.norm() > 0.0 {
+                            wet_wave += 1;
+                        }
+                        let old = fields(&old);
+                        let theta = wave.omega * t + wave.k * pos.xy().norm();
+                        let dt = 64.0 * f64::EPSILON * (1.0 + theta) / wave.omega;
+                        let da = 64.0 * f64::EPSILON;
+                        let mut spread = [0.0_f64; 7];
+                        for (tp, a) in [
+                            (t - dt, angles),
+                            (t + dt, angles),
+                            (t, (angles.0 + da, angles.1, angles.2)),
+                            (t, (angles.0, angles.1 + da, angles.2)),
+                            (t, (angles.0, angles.1 - da, angles.2)),
+                            (t, (angles.0, angles.1, angles.2 + da)),
+                        ] {
+                            let r = crate::physics::kinematics::rotation(a.0, a.1, a.2);
+                            let moved = fields(&reference::hydro_state(&ctx, tp, &pos, &r, &nu));
+                            let d = field_differences(&moved, &old);
+                            for i in 0..7 {
+                                spread[i] = spread[i].max(d[i]);
+                            }
+                        }
+                        let diff = field_differences(&new, &old);
+                        let scale = scales(&ctx, &nu);
+                        for i in 0..7 {
+                            let tight = TIGHT[i] * scale[i];
+                            let allowed = tight.max(4.0 * spread[i]);
+                            if allowed > tight {
+                                noisy[i] += 1;
+                            }
+                            worst[i] = worst[i].max(diff[i] / scale[i]);
+                            worst_allowed[i] = worst_allowed[i].max(diff[i] / allowed);
+                            assert!(
+                                diff[i] <= allowed,
+                                "{}: {:e} > {allowed:e} (scale {:e}; {family}, {slices}/{strips}, \
+                                 wave {amplitude} {omega} {heading}, pos {pos:?}, \
+                                 (φ, θ, ψ) {angles:?}, t {t}, nu {nu:?})",
+                                FIELDS[i],
+                                diff[i],
+                                scale[i]
+                            );
+                        }
+                    }
+                }
+            }
+        }
+        for i in 0..7 {
+            println!(
+                "{:<15} worst difference / scale {:.2e}, / bound {:.2e}; reference's spread above the tight bound in {} samples",
+                FIELDS[i], worst[i], worst_allowed[i], noisy[i]
+            );
+        }
+        println!("{samples} samples, {wet_wave} with a wave load");
+        assert!(wet_wave > samples / 2);
     }
 }

@@ -162,6 +162,40 @@ impl AiryWave {
         )
     }
 
+    /// The phase factor e^{iθ} = cos θ + i sin θ of eq 7-9 at (x, y, t).
+    #[inline]
+    pub fn phasor(&self, x: f64, y: f64, t: f64) -> Complex<f64> {
+        let (s, c) = self.phase(x, y, t).sin_cos();
+        Complex::new(c, s)
+    }
+
+    /// [`AiryWave::surface_at`] from the phase factor `e` = e^{iθ}
+    /// ([`AiryWave::phasor`]): (ζ, ∂ζ/∂t, ∂ζ/∂x, ∂ζ/∂y) with ζ = −ζ_a Re e,
+    /// ∂ζ/∂t = ζ_a ω Im e, ∇ζ = −ζ_a k Im e (cos β, sin β) (eq 8).
+    #[inline]
+    pub fn surface_of(&self, e: Complex<f64>) -> (f64, f64, f64, f64) {
+        let g = -self.amplitude * self.k * e.im;
+        (
+            -self.amplitude * e.re,
+            self.amplitude * self.omega * e.im,
+            g * self.cos_beta,
+            g * self.sin_beta,
+        )
+    }
+
+    /// The complex wave vector w of [`AiryWave::complex_pressure`]
+    /// (∂P/∂x_j = w_j P): (−ik cos β, −ik sin β, −k) below the mean surface,
+    /// (−ik cos β, −ik sin β, 0) above it.
+    #[inline]
+    pub fn wave_vector(&self, below: bool) -> [Complex<f64>; 3] {
+        let ik = Complex::new(0.0, -self.k);
+        [
+            ik * self.cos_beta,
+            ik * self.sin_beta,
+            Complex::new(if below { -self.k } else { 0.0 }, 0.0),
+        ]
+    }
+
     /// Orbital velocity ∇Φ of eq 7 in NED, m/s:
     /// [−ζ_a ω E cos θ cos β, −ζ_a ω E cos θ sin β, −ζ_a ω E sin θ], E the
     /// depth factor (so the horizontal velocity is ω ζ E along the heading).
@@ -174,5 +208,197 @@ impl AiryWave {
             -a * c * self.sin_beta,
             -a * th.sin(),
         )
+    }
+}
+
+/// Recurrence steps after which [`WaveLine`] evaluates afresh.
+const LINE_RESYNC: u32 = 32;
+
+/// The wave along one straight line p(s) = base + dir·s (NED) at one time t,
+/// at successive points s₀, s₁, … by recurrence: with the phase
+/// θ(s) = θ(0) + a s, a = −k (dir_x cos β + dir_y sin β) (eq 7-9), and, when
+/// `decay` is set, the depth factor e^{−k z(s)} = e^{−k base_z} e^{−k dir_z s},
+/// the value
+///
+/// v(s) = e^{iθ(s)} (no decay) or e^{iθ(s) − k z(s)} (decay)
+///
+/// is a geometric sequence over equally spaced points: v(s + h) = v(s) e^{(ia − k dir_z) h}.
+/// The first point (and every [`LINE_RESYNC`]-th, or one that is not one
+/// step on from the last) is evaluated afresh with sin_cos (and exp); the
+/// next one sets the step h and its factor (one sin_cos and exp); every
+/// further point one step on costs one complex multiply.
+///
+/// Accuracy: a point is taken as one step on when it is within
+/// 16 ε (|s| + |s_anchor|) of s_anchor + m h, so v is the value at a point
+/// within that distance of s (a phase error ≤ |a| times it), times at most
+/// [`LINE_RESYNC`] rounded complex multiplies since the last fresh value
+/// (relative error ≤ ~2 ε each): |δv|/|v| ≲ 64 ε + 16 ε |a| (|s| + |s_anchor|),
+/// about 1e-14 for the hull's stations; the direct evaluation itself rounds
+/// the phase ωt − k x′ to ε |ωt − k x′|, more than that once ωt ≳ 100.
+///
+/// With `decay`, every point asked for must be below the mean surface
+/// (z > 0), where e^{−k max(z, 0)} is the analytic e^{−kz}: the recurrence
+/// does not hold across z = 0 (the caller evaluates such points with
+/// [`AiryWave::complex_pressure`]). Below z = 745/k the factor underflows to
+/// zero.
+#[derive(Debug, Clone, Copy)]
+pub struct WaveLine {
+    base: Vector3<f64>,
+    dir: Vector3<f64>,
+    t: f64,
+    decay: bool,
+    /// d ln v/ds = i a − k dir_z (the real part only with decay).
+    rate: Complex<f64>,
+    /// The last fresh point, and the recurrence steps taken since it
+    /// (`None`: no point yet).
+    anchor: Option<(f64, u32)>,
+    /// The step h and its factor e^{rate h}, once set.
+    step: Option<(f64, Complex<f64>)>,
+    /// v at the last point.
+    last: Complex<f64>,
+}
+
+impl WaveLine {
+    /// The line base + dir·s of `wave` at time `t`; with `decay`, v includes
+    /// the depth factor e^{−kz}.
+    pub fn new(
+        wave: &AiryWave,
+        base: Vector3<f64>,
+        dir: Vector3<f64>,
+        t: f64,
+        decay: bool,
+    ) -> Self {
+        let a = -wave.k * (dir.x * wave.cos_beta + dir.y * wave.sin_beta);
+        let re = if decay { -wave.k * dir.z } else { 0.0 };
+        WaveLine {
+            base,
+            dir,
+            t,
+            decay,
+            rate: Complex::new(re, a),
+            anchor: None,
+            step: None,
+            last: Complex::new(0.0, 0.0),
+        }
+    }
+
+    /// v at base + dir·s (type doc), by recurrence when s is one step on
+    /// from the previous point.
+    #[inline]
+    pub fn at(&mut self, wave: &AiryWave, s: f64) -> Complex<f64> {
+        let mut keep_step = false;
+        if let Some((s0, m)) = self.anchor {
+            match self.step {
+                Some((h, e)) => {
+                    let next = s0 + (m + 1) as f64 * h;
+                    if (s - next).abs() <= 16.0 * f64::EPSILON * (s.abs() + s0.abs()) {
+                        if m < LINE_RESYNC {
+                            self.anchor = Some((s0, m + 1));
+                            self.last *= e;
+                            return self.last;
+                        }
+                        // Due for a fresh value: the step stays.
+                        keep_step = true;
+                    }
+                }
+                None => {
+                    let h = s - s0;
+                    if h != 0.0 {
+                        let x = self.rate * h;
+                        let (sn, cs) = x.im.sin_cos();
+                        let mut e = Complex::new(cs, sn);
+                        if self.decay {
+                            e *= x.re.exp();
+                        }
+                        self.step = Some((h, e));
+                        self.anchor = Some((s0, 1));
+                        self.last *= e;
+                        return self.last;
+                    }
+                }
+            }
+        }
+        let p = self.base + self.dir * s;
+        let mut v = wave.phasor(p.x, p.y, self.t);
+        if self.decay {
+            v *= wave.depth_factor(p.z);
+        }
+        self.anchor = Some((s, 0));
+        if !keep_step {
+            self.step = None;
+        }
+        self.last = v;
+        v
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// [`WaveLine`] equals the direct evaluation e^{iθ} (and e^{iθ} e^{−kz})
+    /// at every point of equally spaced runs along a line, across a resync, a
+    /// jump, a run in the other direction and a repeated point, within
+    /// 1e-13 (the bound of its doc: ≲ 64 ε + 16 ε |a| (|s| + |s_anchor|)).
+    #[test]
+    fn wave_line_equals_the_direct_evaluation() {
+        let g = 9.81;
+        for (omega, heading) in [(2.0, 0.0), (8.0, 1.2), (12.0, -2.5)] {
+            let w = AiryWave::new(
+                &WaveParams {
+                    enabled: true,
+                    amplitude: 0.1,
+                    omega,
+                    heading,
+                },
+                g,
+            );
+            let base = Vector3::new(3.7, -12.1, 2.0);
+            let dir = Vector3::new(0.6, -0.48, 0.64);
+            let t = 17.3;
+            for decay in [false, true] {
+                let mut line = WaveLine::new(&w, base, dir, t, decay);
+                let h = 2.48 / 40.0;
+                let mut points: Vec<f64> =
+                    (0..=40).map(|i| -0.68 + 2.48 * i as f64 / 40.0).collect();
+                points.extend((0..=70).map(|i| 1.0 - 0.01 * i as f64));
+                points.extend([0.5, 0.5, 0.5 + h, 0.3]);
+                let mut worst = 0.0_f64;
+                for s in points {
+                    let p = base + dir * s;
+                    let mut direct = w.phasor(p.x, p.y, t);
+                    if decay {
+                        direct *= w.depth_factor(p.z);
+                    }
+                    let v = line.at(&w, s);
+                    worst = worst.max((v - direct).norm() / direct.norm());
+                }
+                assert!(worst < 1e-13, "ω {omega} decay {decay}: {worst:e}");
+            }
+        }
+    }
+
+    /// [`AiryWave::surface_of`] of [`AiryWave::phasor`] is
+    /// [`AiryWave::surface_at`], and [`AiryWave::wave_vector`] is the w of
+    /// [`AiryWave::complex_pressure`].
+    #[test]
+    fn surface_of_the_phasor_is_surface_at() {
+        let w = AiryWave::new(
+            &WaveParams {
+                enabled: true,
+                amplitude: 0.3,
+                omega: 3.0,
+                heading: 0.7,
+            },
+            9.81,
+        );
+        for (x, y, z, t) in [(0.3, -1.0, 0.4, 2.0), (10.0, 4.0, -0.2, 0.1)] {
+            let a = w.surface_of(w.phasor(x, y, t));
+            assert_eq!(a, w.surface_at(x, y, t));
+            assert_eq!(
+                w.wave_vector(z > 0.0),
+                w.complex_pressure(x, y, z, t, 1025.0).1
+            );
+        }
     }
 }
