@@ -433,6 +433,10 @@ pub fn hydro_state(
         .wave
         .map_or([Complex::new(0.0, 0.0); 3], |w| w.wave_vector(true));
     let (col1, col2) = (r_bn.column(1).into_owned(), r_bn.column(2).into_owned());
+    // Whole discs below the mean surface: (a·w)² and Σ cP, Σ cP s, Σ sP.
+    let disc_aw = below[0] * axis.x + below[1] * axis.y + below[2] * axis.z;
+    let disc_aw2 = disc_aw * disc_aw;
+    let mut discs = [Complex::new(0.0, 0.0); 3];
 
     // Hull slices. In a wave, e^{iθ} at the stations and e^{iθ − kz} at the
     // slice midpoints (the centroids of whole wetted discs) by recurrence
@@ -455,20 +459,42 @@ pub fn hydro_state(
         let s = 0.5 * (s_prev + s_next);
         // The local surface's tilt across the disc: the attitude's, and in a
         // wave also the surface slope (mean of the slice's two ends).
+        // In a wave, a slice whose both ends lie deeper than R |∇d| (≥ κR,
+        // κ ≤ |Rᵀ∇d| = |∇d|) is wholly wet: f = 1, e = 0 and m̄₁ = 0 exactly
+        // as the closed forms give them, whatever the tilt.
+        let mut deep = false;
         let (descent_w, rho_w_disc) = if ctx.wave.is_some() {
-            let (gy, gz) = cross_gradient(r_bn, &((d_prev.grad + d_next.grad) * 0.5));
-            let (dsc, kap) = disc_descent(gy, gz);
-            (dsc, kap * radius)
+            let grad = (d_prev.grad + d_next.grad) * 0.5;
+            let d_min = d_prev.d.min(d_next.d);
+            deep =
+                d_min > 0.0 && d_min * d_min > radius * radius * grad.norm_squared() * (1.0 + 1e-9);
+            if deep {
+                (descent, rho_disc) // (unused: m̄₁ = 0, f = 1)
+            } else {
+                let (gy, gz) = cross_gradient(r_bn, &grad);
+                let (dsc, kap) = disc_descent(gy, gz);
+                (dsc, kap * radius)
+            }
         } else {
             (descent, rho_disc)
         };
-        let f = slice_wetted_fraction(d_prev.d, d_next.d, rho_w_disc);
-        let e = slice_wetted_fraction(-d_prev.d, -d_next.d, rho_w_disc);
+        let (f, e) = if deep {
+            (1.0, 0.0)
+        } else {
+            (
+                slice_wetted_fraction(d_prev.d, d_next.d, rho_w_disc),
+                slice_wetted_fraction(-d_prev.d, -d_next.d, rho_w_disc),
+            )
+        };
         let vol = area * ds;
         v_wet += vol * f;
         v_dry += vol * e;
         if f > 0.0 {
-            let m1 = slice_segment_moment(d_prev.d, d_next.d, rho_w_disc, radius);
+            let m1 = if deep {
+                0.0
+            } else {
+                slice_segment_moment(d_prev.d, d_next.d, rho_w_disc, radius)
+            };
             let moment = Vector3::new(vol * f * s, 0.0, 0.0) + descent_w * (m1 * ds);
             s1 += moment;
             let mc = rho_w * vol * f;
@@ -487,6 +513,8 @@ pub fn hydro_state(
                 let same = da == d_prev.d && db == d_next.d;
                 let fc = if same {
                     f
+                } else if da.min(db) > rho_disc {
+                    1.0 // (as the closed form gives it: wholly below)
                 } else {
                     slice_wetted_fraction(da, db, rho_disc)
                 };
@@ -500,12 +528,28 @@ pub fn hydro_state(
                 } else {
                     Components::Horizontal
                 };
-                let (fw, mw) = if f >= 1.0 {
+                let q = pos + axis * s;
+                let (fw, mw) = if f >= 1.0 && all && q.z > 0.0 {
+                    // A whole disc slice below the mean surface, every
+                    // component: of [`wave_field`] only the axial moment
+                    // s = vol (Δs²/12 − R²/4) is left (the cross-section's
+                    // R²/4 is the shift), so ∫G dV = −Re(c P w) with
+                    // c = vol + ½ s (a·w)² and ∫ (r − q) × G dV =
+                    // −s Re(P (a·w) a × w): accumulated as the complex sums
+                    // Σ cP, Σ cP s_mid and Σ sP (`discs`), turned into
+                    // vectors once.
+                    let p = mids_wave.as_mut().expect("a wave").at(wave, s) * amp;
+                    let sm = vol * (ds * ds / 12.0 - radius * radius / 4.0);
+                    let cp = (disc_aw2 * (0.5 * sm) + vol) * p;
+                    discs[0] += cp;
+                    discs[1] += cp * s;
+                    discs[2] += p * sm;
+                    (Vector3::zeros(), Vector3::zeros())
+                } else if f >= 1.0 {
                     // A whole disc slice: centroid on the axis at mid-slice,
                     // second moments vol Δs²/12 along the axis and vol R²/4
                     // across it (isotropic: any orthonormal pair across, the
                     // body y and z axes), as [`slice_part`] gives for f = 1.
-                    let q = pos + axis * s;
                     let (p, w) = match mids_wave.as_mut() {
                         Some(line) if q.z > 0.0 => (line.at(wave, s) * amp, below),
                         _ => wave.complex_pressure(q.x, q.y, q.z, t, rho_w),
@@ -581,6 +625,25 @@ pub fn hydro_state(
         d_prev = d_next;
     }
 
+    if ctx.wave.is_some() {
+        // −Re(Z w) for a complex sum Z.
+        let field = |z: Complex<f64>| {
+            Vector3::new(-(below[0] * z).re, -(below[1] * z).re, -(below[2] * z).re)
+        };
+        let axw = Vector3::new(
+            below[2] * axis.y - below[1] * axis.z,
+            below[0] * axis.z - below[2] * axis.x,
+            below[1] * axis.x - below[0] * axis.y,
+        );
+        wave_force += field(discs[0]);
+        wave_moment += axis.cross(&field(discs[1]))
+            - Vector3::new(
+                (discs[2] * disc_aw * axw.x).re,
+                (discs[2] * disc_aw * axw.y).re,
+                (discs[2] * disc_aw * axw.z).re,
+            );
+    }
+
     // Wing strips.
     if !g.strips.is_empty() {
         let c = g.wing_chord;
@@ -594,7 +657,11 @@ pub fn hydro_state(
         // recurrence along the span ([`WaveLine`]), and at the leading and
         // trailing edges e^{iθ} e^{±i a c/2}, a = −k (R₁₁ cos β + R₂₁ sin β)
         // the phase rate along the body x axis.
-        let span_rc = r_bn * Vector3::new(g.wing_x, 0.0, g.wing_z);
+        let span_rc = if ctx.wave.is_some() {
+            r_bn * Vector3::new(g.wing_x, 0.0, g.wing_z)
+        } else {
+            Vector3::zeros()
+        };
         let span_base = pos + span_rc;
         let mut span_wave = ctx
             .wave
@@ -912,6 +979,7 @@ mod tests {
         let mut rng = Lcg(0x5eed_1234_abcd_0042);
         let mut worst = [0.0_f64; 7];
         let mut worst_allowed = [0.0_f64; 7];
+        let mut worst_tight = [0.0_f64; 7];
         let mut noisy = [0_usize; 7];
         let mut samples = 0;
         let mut wet_wave = 0;
@@ -987,6 +1055,8 @@ mod tests {
                             let allowed = tight.max(4.0 * spread[i]);
                             if allowed > tight {
                                 noisy[i] += 1;
+                            } else {
+                                worst_tight[i] = worst_tight[i].max(diff[i] / scale[i]);
                             }
                             worst[i] = worst[i].max(diff[i] / scale[i]);
                             worst_allowed[i] = worst_allowed[i].max(diff[i] / allowed);
@@ -1006,8 +1076,9 @@ mod tests {
         }
         for i in 0..7 {
             println!(
-                "{:<15} worst difference / scale {:.2e}, / bound {:.2e}; reference's spread above the tight bound in {} samples",
-                FIELDS[i], worst[i], worst_allowed[i], noisy[i]
+                "{:<15} worst difference / scale {:.2e} ({:.2e} where the reference's spread is \
+                 below the tight bound), / bound {:.2e}; spread above the tight bound in {} samples",
+                FIELDS[i], worst[i], worst_tight[i], worst_allowed[i], noisy[i]
             );
         }
         println!("{samples} samples, {wet_wave} with a wave load");
