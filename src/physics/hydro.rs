@@ -153,23 +153,21 @@ impl PointDepth {
     }
 }
 
-impl HydroContext<'_> {
-    /// [`PointDepth`] of NED point `p`: in calm water d = z; in a wave from
-    /// the phase factor `e` = e^{iθ} at `p` ([`AiryWave::surface_of`]; unused
-    /// in calm water).
-    #[inline]
-    fn depth(&self, p: &Vector3<f64>, e: Complex<f64>) -> PointDepth {
-        let (zeta, zeta_t, gx, gy) = match self.wave {
-            Some(w) => w.surface_of(e),
-            None => (0.0, 0.0, 0.0, 0.0),
-        };
-        let d = p.z + zeta;
-        PointDepth {
-            d,
-            d_calm: d.min(p.z),
-            zeta_t,
-            grad: Vector3::new(gx, gy, 1.0),
-        }
+/// [`PointDepth`] of NED point `p`: in calm water (`wave` None) d = z; in
+/// a wave from the phase factor `e` = e^{iθ} at `p`
+/// ([`AiryWave::surface_of`]; unused in calm water).
+#[inline]
+fn depth(wave: Option<&AiryWave>, p: &Vector3<f64>, e: Complex<f64>) -> PointDepth {
+    let (zeta, zeta_t, gx, gy) = match wave {
+        Some(w) => w.surface_of(e),
+        None => (0.0, 0.0, 0.0, 0.0),
+    };
+    let d = p.z + zeta;
+    PointDepth {
+        d,
+        d_calm: d.min(p.z),
+        zeta_t,
+        grad: Vector3::new(gx, gy, 1.0),
     }
 }
 
@@ -393,6 +391,23 @@ pub fn hydro_state(
     r_bn: &Matrix3<f64>,
     nu: &Vector6<f64>,
 ) -> HydroState {
+    if ctx.wave.is_some() {
+        hydro_state_in::<true>(ctx, t, pos, r_bn, nu)
+    } else {
+        hydro_state_in::<false>(ctx, t, pos, r_bn, nu)
+    }
+}
+
+/// [`hydro_state`] with the wave of `ctx` (`WAVE`) or in calm water (the
+/// calm-water instance carries none of the wave's code).
+fn hydro_state_in<const WAVE: bool>(
+    ctx: &HydroContext<'_>,
+    t: f64,
+    pos: &Vector3<f64>,
+    r_bn: &Matrix3<f64>,
+    nu: &Vector6<f64>,
+) -> HydroState {
+    let wave_of = if WAVE { ctx.wave } else { None };
     let g = ctx.geometry;
     let v = ctx.vehicle;
     let rho_w = ctx.environment.rho_water;
@@ -428,7 +443,7 @@ pub fn hydro_state(
     let mut wave_moment = Vector3::zeros();
     // P = amp e^{iθ − k max(z, 0)} ([`AiryWave::complex_pressure`]), and w
     // below the mean surface.
-    let amp = ctx.wave.map_or(0.0, |w| -rho_w * w.g * w.amplitude);
+    let amp = wave_of.map_or(0.0, |w| -rho_w * w.g * w.amplitude);
     let below = ctx
         .wave
         .map_or([Complex::new(0.0, 0.0); 3], |w| w.wave_vector(true));
@@ -441,14 +456,14 @@ pub fn hydro_state(
     // Hull slices. In a wave, e^{iθ} at the stations and e^{iθ − kz} at the
     // slice midpoints (the centroids of whole wetted discs) by recurrence
     // along the axis ([`WaveLine`]: the stations are equally spaced).
-    let mut stations_wave = ctx.wave.map(|w| WaveLine::new(w, *pos, axis, t, false));
-    let mut mids_wave = ctx.wave.map(|w| WaveLine::new(w, *pos, axis, t, true));
+    let mut stations_wave = wave_of.map(|w| WaveLine::new(w, *pos, axis, t, false));
+    let mut mids_wave = wave_of.map(|w| WaveLine::new(w, *pos, axis, t, true));
     let mut station = |s: f64| {
-        let e = match (ctx.wave, stations_wave.as_mut()) {
+        let e = match (wave_of, stations_wave.as_mut()) {
             (Some(w), Some(line)) => line.at(w, s),
             _ => Complex::new(0.0, 0.0),
         };
-        ctx.depth(&(pos + axis * s), e)
+        depth(wave_of, &(pos + axis * s), e)
     };
     let station_rate = |s: f64, d: &PointDepth| d.rate(&velocity(&Vector3::new(s, 0.0, 0.0)));
     let mut s_prev = g.stations[0];
@@ -463,7 +478,7 @@ pub fn hydro_state(
         // κ ≤ |Rᵀ∇d| = |∇d|) is wholly wet: f = 1, e = 0 and m̄₁ = 0 exactly
         // as the closed forms give them, whatever the tilt.
         let mut deep = false;
-        let (descent_w, rho_w_disc) = if ctx.wave.is_some() {
+        let (descent_w, rho_w_disc) = if wave_of.is_some() {
             let grad = (d_prev.grad + d_next.grad) * 0.5;
             let d_min = d_prev.d.min(d_next.d);
             deep =
@@ -508,7 +523,7 @@ pub fn hydro_state(
             m_a[(4, 2)] -= mc * s;
             m_a[(4, 4)] += mc * s2;
             m_a[(5, 5)] += mc * s2;
-            if let Some(wave) = ctx.wave {
+            if let Some(wave) = wave_of {
                 let (da, db) = (d_prev.d_calm, d_next.d_calm);
                 let same = da == d_prev.d && db == d_next.d;
                 let fc = if same {
@@ -625,7 +640,7 @@ pub fn hydro_state(
         d_prev = d_next;
     }
 
-    if ctx.wave.is_some() {
+    if wave_of.is_some() {
         // −Re(Z w) for a complex sum Z.
         let field = |z: Complex<f64>| {
             Vector3::new(-(below[0] * z).re, -(below[1] * z).re, -(below[2] * z).re)
@@ -657,7 +672,7 @@ pub fn hydro_state(
         // recurrence along the span ([`WaveLine`]), and at the leading and
         // trailing edges e^{iθ} e^{±i a c/2}, a = −k (R₁₁ cos β + R₂₁ sin β)
         // the phase rate along the body x axis.
-        let span_rc = if ctx.wave.is_some() {
+        let span_rc = if wave_of.is_some() {
             r_bn * Vector3::new(g.wing_x, 0.0, g.wing_z)
         } else {
             Vector3::zeros()
@@ -666,33 +681,33 @@ pub fn hydro_state(
         let mut span_wave = ctx
             .wave
             .map(|w| WaveLine::new(w, span_base, col1, t, false));
-        let mut span_decay = ctx.wave.map(|w| WaveLine::new(w, span_base, col1, t, true));
+        let mut span_decay = wave_of.map(|w| WaveLine::new(w, span_base, col1, t, true));
         let half_chord = axis * (0.5 * c);
-        let chord_rot = ctx.wave.map_or(Complex::new(1.0, 0.0), |w| {
+        let chord_rot = wave_of.map_or(Complex::new(1.0, 0.0), |w| {
             let (sn, cs) = (-w.k * (axis.x * w.cos_beta + axis.y * w.sin_beta) * 0.5 * c).sin_cos();
             Complex::new(cs, sn)
         });
         for strip in &g.strips {
             let le = Vector3::new(g.wing_x + 0.5 * c, strip.y, g.wing_z);
             let te = Vector3::new(g.wing_x - 0.5 * c, strip.y, g.wing_z);
-            let (d_le, d_te) = match (ctx.wave, span_wave.as_mut()) {
+            let (d_le, d_te) = match (wave_of, span_wave.as_mut()) {
                 (Some(w), Some(line)) => {
                     let e = line.at(w, strip.y);
                     let q = span_base + col1 * strip.y;
                     (
-                        ctx.depth(&(q + half_chord), e * chord_rot),
-                        ctx.depth(&(q - half_chord), e * chord_rot.conj()),
+                        depth(wave_of, &(q + half_chord), e * chord_rot),
+                        depth(wave_of, &(q - half_chord), e * chord_rot.conj()),
                     )
                 }
                 _ => {
                     let zero = Complex::new(0.0, 0.0);
                     (
-                        ctx.depth(&(pos + r_bn * le), zero),
-                        ctx.depth(&(pos + r_bn * te), zero),
+                        depth(wave_of, &(pos + r_bn * le), zero),
+                        depth(wave_of, &(pos + r_bn * te), zero),
                     )
                 }
             };
-            let (b32, b33) = if ctx.wave.is_some() {
+            let (b32, b33) = if wave_of.is_some() {
                 cross_gradient(r_bn, &((d_le.grad + d_te.grad) * 0.5))
             } else {
                 (r32, r33)
@@ -713,7 +728,7 @@ pub fn hydro_state(
                 let whole = f >= 1.0
                     && ((d_te.d_calm == d_te.d && d_le.d_calm == d_le.d)
                         || strip_wetted_fraction(d_te.d_calm, d_le.d_calm, &spread_calm) >= 1.0);
-                if let (Some(wave), true) = (ctx.wave, whole) {
+                if let (Some(wave), true) = (wave_of, whole) {
                     // Wholly wetted below the calm surface: the box itself,
                     // with its second moments along the body axes.
                     let rc = span_rc + col1 * strip.y;
@@ -730,7 +745,7 @@ pub fn hydro_state(
                     let (fw, extra) = wave_field(p, &w, vol, &moments, Components::All);
                     wave_force += fw;
                     wave_moment += rc.cross(&fw) + extra;
-                } else if let Some(wave) = ctx.wave {
+                } else if let Some(wave) = wave_of {
                     // The chord in CHORD_SEGMENTS pieces (the depth is linear
                     // along it), each with its own wetted part and centroid:
                     // the pressure gradient varies along the chord (k c).
@@ -919,6 +934,41 @@ mod tests {
             g.volume * length,
             1.0,
         ]
+    }
+
+    /// In calm water [`hydro_state`] is the reference bit for bit (the wave
+    /// load is zero, nothing else changed), over the pose families of the
+    /// equivalence test at three resolutions.
+    #[test]
+    fn calm_water_hydro_state_is_the_reference_bit_for_bit() {
+        let mut rng = Lcg(0x0ca1_3000_5eed_0001);
+        for (slices, strips) in [(40, 6), (7, 3), (80, 12)] {
+            let mut p = crate::physics::PlantParams::default();
+            p.numerics.hull_slices = slices;
+            p.numerics.wing_strips = strips;
+            let geometry = VehicleGeometry::new(&p);
+            let ctx = HydroContext {
+                geometry: &geometry,
+                vehicle: &p.vehicle,
+                environment: &p.environment,
+                wave: None,
+            };
+            for (_, z, pitch, roll) in FAMILIES {
+                for _ in 0..40 {
+                    let pos = Vector3::new(rng.next(-20.0, 20.0), 0.0, rng.next(z.0, z.1));
+                    let r_bn = crate::physics::kinematics::rotation(
+                        rng.next(roll.0, roll.1),
+                        rng.next(pitch.0, pitch.1),
+                        rng.next(-3.1, 3.1),
+                    );
+                    let nu = Vector6::from_fn(|_, _| rng.next(-2.0, 2.0));
+                    let t = rng.next(0.0, 60.0);
+                    let new = hydro_state(&ctx, t, &pos, &r_bn, &nu);
+                    assert_eq!(new, reference::hydro_state(&ctx, t, &pos, &r_bn, &nu));
+                    assert_eq!(new.wave_load, Vector6::zeros());
+                }
+            }
+        }
     }
 
     /// A range [lo, hi) of the sampler.
