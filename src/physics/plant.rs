@@ -103,8 +103,14 @@ pub struct Evaluation {
 /// Cost of the parts of one evaluation that do not depend on the
 /// resolution, in slice units ([`Plant::evaluation_cost`]).
 pub const FIXED_EVALUATION_COST: f64 = 16.0;
-/// Cost of one slice or strip with the wave load on, relative to calm water.
-pub const WAVE_CELL_COST: f64 = 12.0;
+/// Cost of one slice or strip with the wave load on, relative to calm water
+/// at the same pose: measured by `cargo bench --bench plant` (last table) at
+/// 1.9 (submerged), 2.9 (piercing the surface), 4.7 (a level hull on the
+/// surface, every slice cut) and 1.7 (in air) at the default resolution,
+/// 2.4 submerged at 4096 slices and strips (7.5, 6.1, 6.3, 2.9 and 5.3
+/// before the wave's recurrences of issue 14, when this was 12); about
+/// twice the piercing pose's, above the level hull's.
+pub const WAVE_CELL_COST: f64 = 6.0;
 /// Work one [`Plant::integrate`] call may do, in slice units: a few tenths
 /// of a second on a 2-core x86-64 machine of 2026 (docs/RELIABILITY.md),
 /// i.e. 36,000 internal steps (180 s of simulated time at the default
