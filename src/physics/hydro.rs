@@ -1009,7 +1009,7 @@ mod tests {
     ];
 
     /// The wave load (and every other field of [`HydroState`]) of
-    /// [`hydro_state`] equals today's implementation before the recurrences
+    /// [`hydro_state`] equals the implementation before the recurrences
     /// ([`reference::hydro_state`]) over 3 resolutions × 6 waves × 6 pose
     /// families × 40 samples (poses, velocities, times t ∈ [0, 60] s).
     ///
