@@ -1134,4 +1134,25 @@ mod tests {
         println!("{samples} samples, {wet_wave} with a wave load");
         assert!(wet_wave > samples / 2);
     }
+
+    /// README (rationale of the wing lift scale): lift slope 2πAR/(AR+2) = 4.71 /rad at
+    /// the default aspect ratio 6 (span 1.2 m / chord 0.2 m); exactly 3π/2.
+    #[test]
+    fn lift_curve_slope_at_aspect_ratio_6_is_4_71_per_rad() {
+        let a = lift_curve_slope(6.0);
+        println!("lift slope at AR = 6: {a:.6} /rad");
+        assert!((a - 4.71).abs() < 5e-3, "a = {a}");
+        assert!((a - 1.5 * PI).abs() < 1e-14, "a = {a}");
+        // Limits of the formula: 0 for AR → 0, 2π for AR → ∞.
+        assert_eq!(lift_curve_slope(0.0), 0.0);
+        assert!((lift_curve_slope(1e12) - 2.0 * PI).abs() < 1e-10);
+        // The default geometry has aspect ratio 6.
+        let p = crate::physics::PlantParams::default();
+        let g = VehicleGeometry::new(&p);
+        assert!(
+            (g.aspect_ratio - 6.0).abs() < 1e-12,
+            "AR = {}",
+            g.aspect_ratio
+        );
+    }
 }
