@@ -153,7 +153,10 @@ pub enum RuntimeError {
 
 /// The Python C-API symbols that `binary` (a shared library) leaves
 /// undefined, i.e. expects from the host process.
-pub fn python_symbols(binary: &[u8]) -> Result<Vec<String>, RuntimeError> {
+///
+/// `binary` is the bytes in memory or, through [`object::ReadCache`], a file
+/// of which only the headers and the dynamic symbol table are read.
+pub fn python_symbols<'d, R: object::ReadRef<'d>>(binary: R) -> Result<Vec<String>, RuntimeError> {
     use object::{Object, ObjectSymbol};
     let file = object::File::parse(binary).map_err(|e| RuntimeError::NotElf(e.to_string()))?;
     Ok(file
@@ -426,7 +429,7 @@ pub fn prepare(path: &Path, shown: &str) -> Result<Prepared, RuntimeError> {
         shown: shown.into(),
         reason: e.to_string(),
     };
-    let bytes = std::fs::read(path).map_err(|e| {
+    let file = std::fs::File::open(path).map_err(|e| {
         if e.kind() == std::io::ErrorKind::NotFound {
             let platforms = path
                 .parent()
@@ -450,7 +453,11 @@ pub fn prepare(path: &Path, shown: &str) -> Result<Prepared, RuntimeError> {
             cannot_load(&e)
         }
     })?;
-    let needs = python_symbols(&bytes).map_err(|e| cannot_load(&e))?;
+    // Only the ELF headers and the dynamic symbols are read, not the whole
+    // library.
+    let cache = object::ReadCache::new(file);
+    let needs = python_symbols(&cache).map_err(|e| cannot_load(&e))?;
+    drop(cache);
     if !needs.is_empty() {
         python().map_err(|e| RuntimeError::NoPython {
             shown: shown.into(),
@@ -491,8 +498,17 @@ mod tests {
     #[test]
     fn python_symbols_of_a_native_binary_are_none() {
         let exe = std::fs::read(std::env::current_exe().unwrap()).unwrap();
-        assert_eq!(python_symbols(&exe).unwrap(), Vec::<String>::new());
-        assert!(python_symbols(b"not an ELF file")
+        assert_eq!(
+            python_symbols(exe.as_slice()).unwrap(),
+            Vec::<String>::new()
+        );
+        // Read from the file, only what the symbol table needs: the same.
+        let file = std::fs::File::open(std::env::current_exe().unwrap()).unwrap();
+        assert_eq!(
+            python_symbols(&object::ReadCache::new(file)).unwrap(),
+            Vec::<String>::new()
+        );
+        assert!(python_symbols(&b"not an ELF file"[..])
             .unwrap_err()
             .to_string()
             .starts_with("not a readable ELF library"));

@@ -108,7 +108,7 @@ pub const FIXED_EVALUATION_COST: f64 = 16.0;
 /// 1.9 (submerged), 2.9 (piercing the surface), 4.7 (a level hull on the
 /// surface, every slice cut) and 1.7 (in air) at the default resolution,
 /// 2.4 submerged at 4096 slices and strips (7.5, 6.1, 6.3, 2.9 and 5.3
-/// before the wave's recurrences of issue 14, when this was 12); about
+/// before the wave's recurrences, when this was 12); about
 /// twice the piercing pose's, above the level hull's.
 pub const WAVE_CELL_COST: f64 = 6.0;
 /// Work one [`Plant::integrate`] call may do, in slice units: a few tenths

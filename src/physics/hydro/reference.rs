@@ -1,4 +1,4 @@
-//! The wave load as it was before the recurrences of issue 14 (commit e47efe0), kept verbatim as a
+//! The wave load as it was before the recurrences (commit e47efe0), kept verbatim as a
 //! test-only reference: [`hydro_state`] here is the implementation that
 //! [`super::hydro_state`] replaced, evaluating every station, centroid and
 //! chord piece afresh with [`AiryWave::surface_at`] and
