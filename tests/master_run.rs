@@ -459,6 +459,36 @@ fn assume_no_feedthrough_orders_a_declared_loop_and_warns() {
     let b = Table::read(&dir.join("annotation"));
     assert_eq!(a.col("a.y"), b.col("a.y"));
     assert_eq!(a.col("b.y"), b.col("b.y"));
+    // What is recorded is each output after every input of the point was
+    // set, the assumption notwithstanding: a.y = a.x + d a.u with a.u = b.y
+    // of the same row, though a.y was read before a.u was set.
+    let out = uaav_run(
+        &ssp,
+        &dir.join("moving"),
+        &[
+            "--assume-no-feedthrough",
+            "a",
+            "--set",
+            "a.x0=1",
+            "--set",
+            "b.x0=-2",
+            "--set",
+            "a.d=0.5",
+            "--set",
+            "b.d=0.25",
+        ],
+    );
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let m = Table::read(&dir.join("moving"));
+    let (ax, ay, by) = (m.col("a.x"), m.col("a.y"), m.col("b.y"));
+    assert!(by.iter().any(|&v| v != by[0]), "b.y does not move");
+    for k in 0..ay.len() {
+        assert_eq!(ay[k], ax[k] + 0.5 * by[k], "row {k}");
+    }
     // An unknown component is refused.
     let out = uaav_run(&ssp, &dir.join("bad"), &["--assume-no-feedthrough", "c"]);
     assert!(!out.status.success());

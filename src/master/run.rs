@@ -29,7 +29,7 @@
 //! ([`super::graph`]), reading the package ([`super::ssp`]) and writing
 //! the files ([`super::output`]).
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -280,13 +280,17 @@ struct Recorded {
 }
 
 impl Recorded {
-    fn read(&mut self, s: &mut Slave, t: f64, row: &mut [f64]) -> Result<(), MasterError> {
-        if !self.real_vrs.is_empty() {
-            self.real_buf.resize(self.real_vrs.len(), 0.0);
-            s.get_real(&self.real_vrs, &mut self.real_buf, t)?;
-            for (&c, &v) in self.real_cols.iter().zip(&self.real_buf) {
-                row[c] = v;
-            }
+    /// Reads every recorded output into `row`; the Real ones only when
+    /// `real` (they may be in the row already: [`Transfer::run`]).
+    fn read(
+        &mut self,
+        s: &mut Slave,
+        t: f64,
+        row: &mut [f64],
+        real: bool,
+    ) -> Result<(), MasterError> {
+        if real {
+            self.read_real(s, t, row)?;
         }
         if !self.int_vrs.is_empty() {
             self.int_buf.resize(self.int_vrs.len(), 0);
@@ -304,24 +308,52 @@ impl Recorded {
         }
         Ok(())
     }
+
+    /// Reads the recorded Real outputs into `row` (one fmi2GetReal).
+    fn read_real(&mut self, s: &mut Slave, t: f64, row: &mut [f64]) -> Result<(), MasterError> {
+        if !self.real_vrs.is_empty() {
+            self.real_buf.resize(self.real_vrs.len(), 0.0);
+            s.get_real(&self.real_vrs, &mut self.real_buf, t)?;
+            for (&c, &v) in self.real_cols.iter().zip(&self.real_buf) {
+                row[c] = v;
+            }
+        }
+        Ok(())
+    }
 }
 
 /// One transfer of the exchange: either a run of consecutive Real links
-/// from one component to another, moved with one fmi2GetReal and one
-/// fmi2SetReal (the same values link-by-link exchange gives: setting the
-/// inputs of one component cannot change the outputs of another), or a
-/// single link of another type (or from a component to itself).
+/// from one component to another, moved with one fmi2SetReal (the same
+/// values link-by-link exchange gives: setting the inputs of one component
+/// cannot change the outputs of another), or a single link of another type
+/// (or from a component to itself).
+///
+/// The source values of a Real run come from the row: the source
+/// component's recorded Real outputs are read into it with one
+/// fmi2GetReal when they are not there yet for this communication point,
+/// and they stay there until an input they depend on (the component's
+/// declared ModelStructure, not an assumption given to the master) is set.
+/// The recording then reads only what is not there: in a loop whose
+/// outputs do not depend on the inputs set after them (the UAAV loop), each
+/// component's Real outputs are read once per point.
 enum Transfer {
     /// Real links from component `from` to component `to`, in order.
     Real {
         from: usize,
         to: usize,
-        from_vrs: Vec<u32>,
+        /// The row columns of the source outputs.
+        from_cols: Vec<usize>,
         to_vrs: Vec<u32>,
         buf: Vec<f64>,
+        /// Some recorded Real output of `to` depends on one of these inputs.
+        invalidates: bool,
     },
     /// The link at this index of the links.
-    Single(usize),
+    Single {
+        link: usize,
+        /// Some recorded Real output of the destination depends on it.
+        invalidates: bool,
+    },
 }
 
 /// The Real inputs of one component under Jacobi exchange: set together
@@ -338,56 +370,104 @@ struct JacobiInputs {
 }
 
 /// The transfers of the links `order` (indices into `links`), in order.
-fn transfers(links: &[Link], order: &[usize]) -> Vec<Transfer> {
+/// `source_col[j]`: the row column of link j's source; `fed[c]`: the
+/// inputs (variable indices) some recorded Real output of component c
+/// depends on.
+fn transfers(
+    links: &[Link],
+    order: &[usize],
+    source_col: &[usize],
+    fed: &[HashSet<usize>],
+) -> Vec<Transfer> {
     let mut out: Vec<Transfer> = Vec::new();
     for &j in order {
         let l = &links[j];
         let (a, b) = (l.from.component, l.to.component);
+        let feeds = fed[b].contains(&l.to.variable);
         if l.var_type != VarType::Real || a == b {
-            out.push(Transfer::Single(j));
+            out.push(Transfer::Single {
+                link: j,
+                invalidates: feeds,
+            });
             continue;
         }
         match out.last_mut() {
             Some(Transfer::Real {
                 from,
                 to,
-                from_vrs,
+                from_cols,
                 to_vrs,
                 buf,
+                invalidates,
             }) if *from == a && *to == b => {
-                from_vrs.push(l.from_vr);
+                from_cols.push(source_col[j]);
                 to_vrs.push(l.to_vr);
                 buf.push(0.0);
+                *invalidates |= feeds;
             }
             _ => out.push(Transfer::Real {
                 from: a,
                 to: b,
-                from_vrs: vec![l.from_vr],
+                from_cols: vec![source_col[j]],
                 to_vrs: vec![l.to_vr],
                 buf: vec![0.0],
+                invalidates: feeds,
             }),
         }
     }
     out
 }
 
+/// What a Gauss–Seidel communication point has read so far.
+struct Exchange<'a> {
+    /// The recorded outputs of each component.
+    recorded: &'a mut [Recorded],
+    /// Whether each component's recorded Real outputs are in `row` and
+    /// still valid at this point.
+    fresh: &'a mut [bool],
+    /// The row of this communication point.
+    row: &'a mut [f64],
+}
+
 impl Transfer {
     /// Moves the values of this transfer at time `t`.
-    fn run(&mut self, slaves: &mut [Slave], links: &[Link], t: f64) -> Result<(), MasterError> {
+    fn run(
+        &mut self,
+        slaves: &mut [Slave],
+        links: &[Link],
+        x: &mut Exchange<'_>,
+        t: f64,
+    ) -> Result<(), MasterError> {
         match self {
             Transfer::Real {
                 from,
                 to,
-                from_vrs,
+                from_cols,
                 to_vrs,
                 buf,
+                invalidates,
             } => {
-                slaves[*from].get_real(from_vrs, buf, t)?;
-                slaves[*to].set_real(to_vrs, buf, t)
+                if !x.fresh[*from] {
+                    x.recorded[*from].read_real(&mut slaves[*from], t, x.row)?;
+                    x.fresh[*from] = true;
+                }
+                for (b, &c) in buf.iter_mut().zip(from_cols.iter()) {
+                    *b = x.row[c];
+                }
+                slaves[*to].set_real(to_vrs, buf, t)?;
+                if *invalidates {
+                    x.fresh[*to] = false;
+                }
+                Ok(())
             }
-            Transfer::Single(j) => {
-                let v = read_link(slaves, &links[*j], t)?;
-                write_link(slaves, &links[*j], v, t)
+            Transfer::Single { link, invalidates } => {
+                let l = &links[*link];
+                let v = read_link(slaves, l, t)?;
+                write_link(slaves, l, v, t)?;
+                if *invalidates {
+                    x.fresh[l.to.component] = false;
+                }
+                Ok(())
             }
         }
     }
@@ -636,8 +716,26 @@ pub fn run(config: &RunConfig) -> Result<RunResult, MasterError> {
     // Gauss–Seidel: the links in feedthrough order, in transfers. Jacobi:
     // each link's source column of the row, then per destination component
     // one fmi2SetReal of its Real inputs (other types link by link).
-    let mut gauss_seidel = transfers(&links, &order);
     let source_col: Vec<usize> = links.iter().map(|l| col_of[&l.from]).collect();
+    // The inputs each component's recorded Real outputs depend on, by its
+    // own ModelStructure (an --assume-no-feedthrough orders the exchange
+    // but does not make a value read before an input was set a record of
+    // the point).
+    let fed: Vec<HashSet<usize>> = slaves
+        .iter()
+        .map(|s| {
+            s.md.variables
+                .iter()
+                .enumerate()
+                .filter(|(_, v)| {
+                    v.causality == Some(Causality::Output) && v.var_type == VarType::Real
+                })
+                .flat_map(|(i, _)| s.md.feedthrough_inputs(i))
+                .collect()
+        })
+        .collect();
+    let mut gauss_seidel = transfers(&links, &order, &source_col, &fed);
+    let mut fresh = vec![false; slaves.len()];
     let mut jacobi_real: Vec<JacobiInputs> = Vec::new();
     let mut jacobi_other: Vec<usize> = Vec::new();
     for (j, l) in links.iter().enumerate() {
@@ -667,16 +765,22 @@ pub fn run(config: &RunConfig) -> Result<RunResult, MasterError> {
         row[0] = t;
         match config.scheme {
             Scheme::GaussSeidel => {
+                fresh.fill(false);
+                let mut x = Exchange {
+                    recorded: &mut recorded,
+                    fresh: &mut fresh,
+                    row: &mut row,
+                };
                 for transfer in &mut gauss_seidel {
-                    transfer.run(&mut slaves, &links, t)?;
+                    transfer.run(&mut slaves, &links, &mut x, t)?;
                 }
-                for (s, r) in slaves.iter_mut().zip(recorded.iter_mut()) {
-                    r.read(s, t, &mut row)?;
+                for ((s, r), f) in slaves.iter_mut().zip(recorded.iter_mut()).zip(&fresh) {
+                    r.read(s, t, &mut row, !*f)?;
                 }
             }
             Scheme::Jacobi => {
                 for (s, r) in slaves.iter_mut().zip(recorded.iter_mut()) {
-                    r.read(s, t, &mut row)?;
+                    r.read(s, t, &mut row, true)?;
                 }
                 for g in &mut jacobi_real {
                     for (b, &c) in g.buf.iter_mut().zip(&g.cols) {
