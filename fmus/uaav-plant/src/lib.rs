@@ -15,7 +15,7 @@ use nalgebra::Vector6;
 use serde::{Deserialize, Serialize};
 use uaav::physics::integrator::PhysicsError;
 use uaav::physics::params::{ParamError, PlantParams};
-use uaav::physics::plant::{Phase, Plant, State};
+use uaav::physics::plant::{Evaluation, Phase, Plant, State};
 
 /// modelIdentifier: the name of the shared library inside the FMU.
 pub const MODEL_IDENTIFIER: &str = uaav::interface::PLANT_MODEL;
@@ -71,6 +71,11 @@ impl UaavPlant {
     /// Sets the outputs beyond x from an evaluation of `plant` at (t, x).
     fn diagnose(&mut self, plant: &Plant, t: f64) {
         let e = plant.evaluate(t, &self.x, &self.tau);
+        self.set_diagnosis(&e);
+    }
+
+    /// Sets the outputs beyond x from the evaluation `e` at the state.
+    fn set_diagnosis(&mut self, e: &Evaluation) {
         self.immersion = e.immersion;
         self.phase = e.phase as i32;
         self.disturbance = e.disturbance;
@@ -117,23 +122,27 @@ impl Model for UaavPlant {
     }
 
     fn do_step(&mut self, t: f64, h: f64, log: &dyn Log) -> Result<(), ModelError> {
+        // The plant is borrowed, not moved out and back (it is about 1 KB).
         let plant = self
             .plant
-            .take()
+            .as_ref()
             .ok_or_else(|| ModelError::new("fmi2DoStep before initialization"))?;
         let before = self.phase;
         let result = plant.integrate(t, h, &mut self.x, &self.tau);
-        match result {
-            Ok(_) => {
-                self.applied = self.tau;
-                self.diagnose(&plant, t + h);
-            }
+        let limit = plant.max_internal_steps();
+        let at = match result {
+            Ok(_) => Some(t + h),
             // The work limit: x stands at `reached`; the outputs follow it.
+            Err(PhysicsError::StepLimit { t: reached }) if reached > t => Some(reached),
+            Err(_) => None,
+        };
+        let evaluation = at.map(|at| plant.evaluate(at, &self.x, &self.tau));
+        if let Some(e) = evaluation {
+            self.applied = self.tau;
+            self.set_diagnosis(&e);
+        }
+        match result {
             Err(PhysicsError::StepLimit { t: reached }) if reached > t => {
-                self.applied = self.tau;
-                self.diagnose(&plant, reached);
-                let limit = plant.max_internal_steps();
-                self.plant = Some(plant);
                 return Err(ModelError::stopped(
                     reached,
                     format!(
@@ -142,12 +151,13 @@ impl Model for UaavPlant {
                     ),
                 ));
             }
-            Err(_) => {}
+            Err(e) => {
+                return Err(ModelError::new(format!(
+                    "integration from t = {t} over h = {h} failed: {e}"
+                )))
+            }
+            Ok(_) => {}
         }
-        self.plant = Some(plant);
-        result.map_err(|e| {
-            ModelError::new(format!("integration from t = {t} over h = {h} failed: {e}"))
-        })?;
         if self.phase != before && log.enabled("logEvents") {
             log.log(
                 "logEvents",
