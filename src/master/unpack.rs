@@ -92,11 +92,6 @@ impl Drop for Claim {
     }
 }
 
-/// Whether the FMU in `dir` loads its binaries from the cache.
-pub fn is_cached(dir: &Path) -> bool {
-    dir.join("binaries").is_symlink()
-}
-
 /// Where unpacked binaries are cached.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Cache {
@@ -278,6 +273,11 @@ fn cached(
 mod tests {
     use super::*;
     use std::io::Write;
+
+    /// Whether the FMU in `dir` loads its binaries from the cache.
+    fn is_cached(dir: &Path) -> bool {
+        dir.join("binaries").is_symlink()
+    }
 
     /// An FMU-shaped archive: a model description, a binary, a resource and
     /// a documentation page (the binary is not loaded here).

@@ -129,7 +129,6 @@ impl Model for UaavPlant {
             .ok_or_else(|| ModelError::new("fmi2DoStep before initialization"))?;
         let before = self.phase;
         let result = plant.integrate(t, h, &mut self.x, &self.tau);
-        let limit = plant.max_internal_steps();
         let at = match result {
             Ok(_) => Some(t + h),
             // The work limit: x stands at `reached`; the outputs follow it.
@@ -143,6 +142,7 @@ impl Model for UaavPlant {
         }
         match result {
             Err(PhysicsError::StepLimit { t: reached }) if reached > t => {
+                let limit = self.plant.as_ref().map_or(0, Plant::max_internal_steps);
                 return Err(ModelError::stopped(
                     reached,
                     format!(
