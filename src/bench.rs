@@ -290,10 +290,28 @@ pub fn monolithic_loop_s(n: usize, h: f64) -> Result<f64, BenchError> {
     let fail = |e: &dyn std::fmt::Display| BenchError::Monolithic(e.to_string());
     let plant = Plant::new(PlantParams::default()).map_err(|e| fail(&e))?;
     let mut ctrl = Controller::new(ControllerParams::default()).map_err(|e| fail(&e))?;
-    let ext = ReferenceSample::default();
-    let mut x = plant.initial_state();
     let mut rows: Vec<f64> = Vec::with_capacity((n + 1) * 25);
     let t0 = Instant::now();
+    monolithic_loop(&plant, &mut ctrl, n, h, &mut rows)?;
+    let s = t0.elapsed().as_secs_f64();
+    std::hint::black_box(&rows);
+    Ok(s)
+}
+
+/// The loop of [`monolithic_loop_s`], from the plant's initial state. Kept
+/// out of line, like the master's loop, so that a profile
+/// (tools/instructions) counts it by name.
+#[inline(never)]
+fn monolithic_loop(
+    plant: &Plant,
+    ctrl: &mut Controller,
+    n: usize,
+    h: f64,
+    rows: &mut Vec<f64>,
+) -> Result<(), BenchError> {
+    let fail = |e: &dyn std::fmt::Display| BenchError::Monolithic(e.to_string());
+    let ext = ReferenceSample::default();
+    let mut x = plant.initial_state();
     for k in 0..=n {
         let t = k as f64 * h;
         let c = ctrl
@@ -310,9 +328,7 @@ pub fn monolithic_loop_s(n: usize, h: f64) -> Result<f64, BenchError> {
                 .map_err(|e| fail(&e))?;
         }
     }
-    let s = t0.elapsed().as_secs_f64();
-    std::hint::black_box(&rows);
-    Ok(s)
+    Ok(())
 }
 
 /// Wall-clock time of `command` as a whole process (s); fails naming it

@@ -509,6 +509,105 @@ fn write_link(slaves: &mut [Slave], link: &Link, value: f64, t: f64) -> Result<(
     }
 }
 
+/// The time grid of a run: `n` steps of `h` from `start`, the last ending
+/// at `stop` ([`time_at`]).
+#[derive(Clone, Copy)]
+struct Grid {
+    start: f64,
+    stop: f64,
+    h: f64,
+    n: usize,
+}
+
+/// What the communication loop moves and records, built by [`run`].
+struct Wiring<'a> {
+    scheme: Scheme,
+    links: &'a [Link],
+    /// The row column of each link's source.
+    source_col: &'a [usize],
+    recorded: &'a mut [Recorded],
+    /// Gauss–Seidel: the transfers in feedthrough order.
+    gauss_seidel: &'a mut [Transfer],
+    /// Gauss–Seidel: per component, its recorded Real outputs are in the row.
+    fresh: &'a mut [bool],
+    /// Jacobi: the Real inputs of each component, set together.
+    jacobi_real: &'a mut [JacobiInputs],
+    /// Jacobi: the links of other types.
+    jacobi_other: &'a [usize],
+}
+
+impl Wiring<'_> {
+    /// The communication loop: at every point of `grid` the exchange, the
+    /// row appended to `data`, then (but at the last point) one fmi2DoStep
+    /// of every component. Kept out of line: it is what `loop_time_s`
+    /// times, and a profile (tools/instructions) counts it by this name.
+    #[inline(never)]
+    fn communicate(
+        &mut self,
+        slaves: &mut [Slave],
+        grid: Grid,
+        row: &mut [f64],
+        data: &mut Vec<f64>,
+        bar: Option<&indicatif::ProgressBar>,
+    ) -> Result<(), MasterError> {
+        let Grid { start, stop, h, n } = grid;
+        let links = self.links;
+        let source_col = self.source_col;
+        for k in 0..=n {
+            let t = time_at(start, stop, h, n, k);
+            row[0] = t;
+            match self.scheme {
+                Scheme::GaussSeidel => {
+                    self.fresh.fill(false);
+                    let mut x = Exchange {
+                        recorded: self.recorded,
+                        fresh: self.fresh,
+                        row,
+                    };
+                    for transfer in self.gauss_seidel.iter_mut() {
+                        transfer.run(slaves, links, &mut x, t)?;
+                    }
+                    for ((s, r), f) in slaves
+                        .iter_mut()
+                        .zip(self.recorded.iter_mut())
+                        .zip(self.fresh.iter())
+                    {
+                        r.read(s, t, row, !*f)?;
+                    }
+                }
+                Scheme::Jacobi => {
+                    for (s, r) in slaves.iter_mut().zip(self.recorded.iter_mut()) {
+                        r.read(s, t, row, true)?;
+                    }
+                    for g in self.jacobi_real.iter_mut() {
+                        for (b, &c) in g.buf.iter_mut().zip(&g.cols) {
+                            *b = row[c];
+                        }
+                        slaves[g.to].set_real(&g.vrs, &g.buf, t)?;
+                    }
+                    for &j in self.jacobi_other {
+                        write_link(slaves, &links[j], row[source_col[j]], t)?;
+                    }
+                }
+            }
+            data.extend_from_slice(row);
+            if k < n {
+                let dt = time_at(start, stop, h, n, k + 1) - t;
+                for s in slaves.iter_mut() {
+                    s.do_step(t, dt)?;
+                }
+                if let Some(pb) = bar {
+                    pb.inc(1);
+                    if k % 64 == 0 {
+                        pb.set_message(format!("{t:.4} s"));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
 /// Runs the system of `config.ssp`: loads every FMU the SSP names, wires
 /// them by its connections, and simulates from start to stop with the
 /// chosen scheme. Returns the table of all outputs at every communication
@@ -759,54 +858,19 @@ pub fn run(config: &RunConfig) -> Result<RunResult, MasterError> {
         }
     }
 
+    let mut wiring = Wiring {
+        scheme: config.scheme,
+        links: &links,
+        source_col: &source_col,
+        recorded: &mut recorded,
+        gauss_seidel: &mut gauss_seidel,
+        fresh: &mut fresh,
+        jacobi_real: &mut jacobi_real,
+        jacobi_other: &jacobi_other,
+    };
+    let grid = Grid { start, stop, h, n };
     let loop_started = Instant::now();
-    for k in 0..=n {
-        let t = time_at(start, stop, h, n, k);
-        row[0] = t;
-        match config.scheme {
-            Scheme::GaussSeidel => {
-                fresh.fill(false);
-                let mut x = Exchange {
-                    recorded: &mut recorded,
-                    fresh: &mut fresh,
-                    row: &mut row,
-                };
-                for transfer in &mut gauss_seidel {
-                    transfer.run(&mut slaves, &links, &mut x, t)?;
-                }
-                for ((s, r), f) in slaves.iter_mut().zip(recorded.iter_mut()).zip(&fresh) {
-                    r.read(s, t, &mut row, !*f)?;
-                }
-            }
-            Scheme::Jacobi => {
-                for (s, r) in slaves.iter_mut().zip(recorded.iter_mut()) {
-                    r.read(s, t, &mut row, true)?;
-                }
-                for g in &mut jacobi_real {
-                    for (b, &c) in g.buf.iter_mut().zip(&g.cols) {
-                        *b = row[c];
-                    }
-                    slaves[g.to].set_real(&g.vrs, &g.buf, t)?;
-                }
-                for &j in &jacobi_other {
-                    write_link(&mut slaves, &links[j], row[source_col[j]], t)?;
-                }
-            }
-        }
-        data.extend_from_slice(&row);
-        if k < n {
-            let dt = time_at(start, stop, h, n, k + 1) - t;
-            for s in slaves.iter_mut() {
-                s.do_step(t, dt)?;
-            }
-            if let Some(pb) = &bar {
-                pb.inc(1);
-                if k % 64 == 0 {
-                    pb.set_message(format!("{t:.4} s"));
-                }
-            }
-        }
-    }
+    wiring.communicate(&mut slaves, grid, &mut row, &mut data, bar.as_ref())?;
     if let Some(pb) = bar {
         pb.finish_and_clear();
     }

@@ -63,7 +63,9 @@ pub fn crossflow_drag(v_y: f64, v_z: f64, rho: f64, cd: f64, diameter: f64) -> (
 }
 
 /// Add the rank-one added-mass contribution m h hᵀ of a strip whose normal
-/// velocity is h·ν (e.g. h = [0 0 1 y −x 0] for heave at point (x, y)).
+/// velocity is h·ν (e.g. h = [0 0 1 y −x 0] for heave at point (x, y)):
+/// Inlined: it runs for every wetted strip of every right-hand side.
+#[inline]
 pub fn add_rank_one(m_a: &mut Matrix6<f64>, m: f64, h: &Vector6<f64>) {
     *m_a += (h * h.transpose()) * m;
 }
@@ -1133,6 +1135,19 @@ mod tests {
         }
         println!("{samples} samples, {wet_wave} with a wave load");
         assert!(wet_wave > samples / 2);
+    }
+
+    /// add_rank_one adds (h hᵀ) m bit for bit, symmetric, onto what is there.
+    #[test]
+    fn add_rank_one_adds_m_h_h_transpose_bit_for_bit() {
+        let h = Vector6::new(0.0, 0.3, 1.0, -0.17, -1.25, 0.0);
+        let start = Matrix6::from_fn(|i, j| (i * j + i + j) as f64 * 0.01);
+        let mut m_a = start;
+        add_rank_one(&mut m_a, 0.7, &h);
+        assert_eq!(m_a, start + (h * h.transpose()) * 0.7);
+        let d = m_a - start;
+        assert_eq!(d, d.transpose());
+        assert_eq!(d[(2, 4)], (1.0 * -1.25) * 0.7);
     }
 
     /// README (rationale of the wing lift scale): lift slope 2πAR/(AR+2) = 4.71 /rad at

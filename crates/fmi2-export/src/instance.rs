@@ -3,7 +3,7 @@
 //! calls `Instance::call`, which applies the state table, catches panics
 //! and keeps the worst status.
 
-use std::ffi::{CStr, CString};
+use std::ffi::CString;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use fmi_sys::fmi2::{
@@ -12,9 +12,11 @@ use fmi_sys::fmi2::{
     fmi2Status_fmi2Error, fmi2Status_fmi2Fatal, fmi2Status_fmi2OK, fmi2Status_fmi2Warning,
 };
 
+pub(crate) use crate::access::Incoming;
+use crate::access::{self, Access, Kind};
 use crate::declaration;
 use crate::logging::{Callback, Logger};
-use crate::model::{Causality, Initial, Model, Value, Variability, Variable};
+use crate::model::{Causality, Model, Value, Variable};
 use crate::snapshot::{self, Snapshot};
 use crate::state::{Function, State};
 
@@ -42,30 +44,6 @@ pub const STEP_RESOLUTION: f64 = 1e-6;
 /// The result of the work of one function: a status below fmi2Error, or the
 /// reason of an fmi2Error (logged by `Instance::call`).
 pub(crate) type Outcome = Result<fmi2Status, String>;
-
-/// A value arriving through fmi2SetXxx.
-#[derive(Clone, Copy)]
-pub(crate) enum Incoming<'a> {
-    /// fmi2SetReal.
-    Real(f64),
-    /// fmi2SetInteger.
-    Integer(i32),
-    /// fmi2SetBoolean (any non-zero fmi2Boolean is true).
-    Boolean(bool),
-    /// fmi2SetString; `None` for a NULL pointer.
-    String(Option<&'a CStr>),
-}
-
-impl Incoming<'_> {
-    fn type_name(&self) -> &'static str {
-        match self {
-            Incoming::Real(_) => "Real",
-            Incoming::Integer(_) => "Integer",
-            Incoming::Boolean(_) => "Boolean",
-            Incoming::String(_) => "String",
-        }
-    }
-}
 
 /// A slot for a value leaving through fmi2GetXxx.
 pub(crate) enum Outgoing<'a> {
@@ -99,6 +77,8 @@ pub struct Instance<M: Model> {
     states: Vec<Box<Snapshot<M>>>,
     /// Strings returned by the last fmi2GetString, valid until the next call.
     pub(crate) strings: Vec<CString>,
+    /// The variables as gets and sets read them, by vr − 1 ([`access`]).
+    access: Box<[Access<M>]>,
 }
 
 /// How an instance is created (the checked arguments of fmi2Instantiate).
@@ -162,6 +142,7 @@ impl<M: Model> Instance<M> {
             last_step: OK,
             states: Vec::new(),
             strings: Vec::new(),
+            access: access::table::<M>(),
         }))
     }
 
@@ -307,35 +288,36 @@ impl<M: Model> Instance<M> {
         Ok(OK)
     }
 
-    /// Whether `v` may be set in the current state (FMI 2.0 section 4.2.4,
-    /// the fmi2SetXxx footnotes of the state table).
+    /// Whether `v` may be set in the current state ([`access::settable_in`]).
     fn settable(&self, v: &Variable<M>) -> bool {
-        use State::{InitializationMode as Init, Instantiated, StepComplete};
-        if v.variability == Variability::Constant {
-            return false;
-        }
-        let s = self.state;
-        match v.causality {
-            Causality::Output | Causality::CalculatedParameter => false,
-            Causality::Parameter => match v.variability {
-                Variability::Fixed => matches!(s, Instantiated | Init),
-                Variability::Tunable => matches!(s, Instantiated | Init | StepComplete),
-                _ => false,
-            },
-            Causality::Input => matches!(s, Instantiated | Init | StepComplete),
-            Causality::Local => match s {
-                Instantiated => matches!(
-                    v.effective_initial(),
-                    Some(Initial::Exact | Initial::Approx)
-                ),
-                Init => v.effective_initial() == Some(Initial::Exact),
-                _ => false,
-            },
+        access::settable_in(v, self.state)
+    }
+
+    /// Checks one value to set; returns its entry of the table. The value
+    /// is accepted when [`Access::accepts`] says so (no formatting, no
+    /// string comparison: the step path); otherwise [`Instance::refusal`]
+    /// finds the reason in the declaration.
+    #[inline(always)]
+    fn check_set(&self, vr: u32, value: Incoming<'_>) -> Result<&Access<M>, String> {
+        match self.access.get((vr as usize).wrapping_sub(1)) {
+            Some(a) if a.accepts(self.state, value) => Ok(a),
+            _ => Err(self.refusal(vr, value)),
         }
     }
 
-    /// Checks one value to set; returns the variable.
-    fn check_set(&self, vr: u32, value: Incoming<'_>) -> Result<&'static Variable<M>, String> {
+    /// Why `value` cannot be set to `vr` (the first check it fails, in the
+    /// order: `time`, unknown reference, type, state, setter, range).
+    #[cold]
+    #[inline(never)]
+    fn refusal(&self, vr: u32, value: Incoming<'_>) -> String {
+        match self.explain_set(vr, value) {
+            Err(reason) => reason,
+            Ok(v) => format!("{} was refused for no known reason", describe(v, vr)),
+        }
+    }
+
+    /// The checks of a set, one by one, each with its message.
+    fn explain_set(&self, vr: u32, value: Incoming<'_>) -> Result<&'static Variable<M>, String> {
         if vr == 0 {
             return Err("`time` (vr 0) is the independent variable and cannot be set".into());
         }
@@ -413,26 +395,13 @@ impl<M: Model> Instance<M> {
     ) -> Outcome {
         let mut retune = false;
         for (k, &vr) in vrs.iter().enumerate() {
-            let v = self.check_set(vr, value(k))?;
-            retune |= self.state == State::StepComplete && v.causality == Causality::Parameter;
+            retune |= self.check_set(vr, value(k))?.parameter;
         }
+        retune &= self.state == State::StepComplete;
         let backup = retune.then(|| self.model.clone());
         for (k, &vr) in vrs.iter().enumerate() {
-            let Some(v) = declaration::variable::<M>(vr) else {
-                continue;
-            };
-            match (&v.value, value(k)) {
-                (Value::Real { set: Some(set), .. }, Incoming::Real(x)) => set(&mut self.model, x),
-                (Value::Integer { set: Some(set), .. }, Incoming::Integer(x)) => {
-                    set(&mut self.model, x)
-                }
-                (Value::Boolean { set: Some(set), .. }, Incoming::Boolean(x)) => {
-                    set(&mut self.model, x)
-                }
-                (Value::String { set: Some(set), .. }, Incoming::String(Some(s))) => {
-                    set(&mut self.model, s.to_str().unwrap_or_default())
-                }
-                _ => {}
+            if let Some(a) = self.access.get((vr as usize).wrapping_sub(1)) {
+                a.apply(&mut self.model, value(k));
             }
         }
         self.dirty = true;
@@ -448,61 +417,93 @@ impl<M: Model> Instance<M> {
 
     /// fmi2GetXxx: updates direct-feedthrough outputs if anything changed,
     /// then reads every value (`time` is vr 0).
-    pub(crate) fn get(&mut self, vrs: &[u32], mut out: Outgoing<'_>) -> Outcome {
+    pub(crate) fn get(&mut self, vrs: &[u32], out: Outgoing<'_>) -> Outcome {
         if self.dirty && !vrs.is_empty() {
             self.model.update_outputs(self.time);
             self.dirty = false;
         }
-        if matches!(out, Outgoing::String) {
-            self.strings.clear();
-        }
-        let wanted = match &out {
-            Outgoing::Real(_) => "Real",
-            Outgoing::Integer(_) => "Integer",
-            Outgoing::Boolean(_) => "Boolean",
-            Outgoing::String => "String",
-        };
-        for (k, &vr) in vrs.iter().enumerate() {
-            if vr == 0 {
-                match &mut out {
-                    Outgoing::Real(o) => o[k] = self.time,
-                    _ => return Err(format!("`time` (vr 0) is of type Real, not {wanted}")),
-                }
-                continue;
-            }
-            let v = declaration::variable::<M>(vr)
-                .ok_or_else(|| format!("unknown value reference {vr}"))?;
-            match (&v.value, &mut out) {
-                (Value::Real { get, .. }, Outgoing::Real(o)) => {
-                    let x = get(&self.model);
+        // One loop per type: the type is matched once per call, each value
+        // costs a look-up in the table and its getter.
+        let table = &self.access;
+        let entry = |vr: u32| table.get((vr as usize).wrapping_sub(1)).map(|a| &a.kind);
+        match out {
+            Outgoing::Real(o) => {
+                debug_assert_eq!(o.len(), vrs.len());
+                for (slot, &vr) in o.iter_mut().zip(vrs) {
+                    let x = match entry(vr) {
+                        Some(Kind::Real { get, .. }) => get(&self.model),
+                        _ if vr == 0 => self.time,
+                        _ => return Err(self.get_refusal(vr, "Real")),
+                    };
                     if !x.is_finite() {
-                        return Err(format!(
-                            "{} is {x} at t = {}: a non-finite value is never returned",
-                            describe(v, vr),
-                            self.time
-                        ));
+                        return Err(self.non_finite(vr, x));
                     }
-                    o[k] = x;
+                    *slot = x;
                 }
-                (Value::Integer { get, .. }, Outgoing::Integer(o)) => o[k] = get(&self.model),
-                (Value::Boolean { get, .. }, Outgoing::Boolean(o)) => {
-                    o[k] = i32::from(get(&self.model))
+            }
+            Outgoing::Integer(o) => {
+                debug_assert_eq!(o.len(), vrs.len());
+                for (slot, &vr) in o.iter_mut().zip(vrs) {
+                    *slot = match entry(vr) {
+                        Some(Kind::Integer { get, .. }) => get(&self.model),
+                        _ => return Err(self.get_refusal(vr, "Integer")),
+                    };
                 }
-                (Value::String { get, .. }, Outgoing::String) => {
+            }
+            Outgoing::Boolean(o) => {
+                debug_assert_eq!(o.len(), vrs.len());
+                for (slot, &vr) in o.iter_mut().zip(vrs) {
+                    *slot = match entry(vr) {
+                        Some(Kind::Boolean { get, .. }) => i32::from(get(&self.model)),
+                        _ => return Err(self.get_refusal(vr, "Boolean")),
+                    };
+                }
+            }
+            Outgoing::String => {
+                self.strings.clear();
+                for &vr in vrs {
+                    let Some(Kind::String { get, .. }) = entry(vr) else {
+                        return Err(self.get_refusal(vr, "String"));
+                    };
                     let s = CString::new(get(&self.model))
-                        .map_err(|_| format!("{}: the value contains NUL", describe(v, vr)))?;
+                        .map_err(|_| format!("{}: the value contains NUL", self.describe_vr(vr)))?;
                     self.strings.push(s);
-                }
-                _ => {
-                    return Err(format!(
-                        "{} is of type {}, not {wanted}",
-                        describe(v, vr),
-                        v.value.type_name()
-                    ))
                 }
             }
         }
         Ok(OK)
+    }
+
+    /// `variable `NAME` (vr N)` for the message of a refused get.
+    fn describe_vr(&self, vr: u32) -> String {
+        declaration::variable::<M>(vr).map_or_else(|| format!("vr {vr}"), |v| describe(v, vr))
+    }
+
+    /// Why `vr` cannot be read as a `wanted` (Real, Integer, ...).
+    #[cold]
+    #[inline(never)]
+    fn get_refusal(&self, vr: u32, wanted: &str) -> String {
+        match declaration::variable::<M>(vr) {
+            _ if vr == 0 => format!("`time` (vr 0) is of type Real, not {wanted}"),
+            None => format!("unknown value reference {vr}"),
+            Some(v) => format!(
+                "{} is of type {}, not {wanted}",
+                describe(v, vr),
+                v.value.type_name()
+            ),
+        }
+    }
+
+    /// The message for a non-finite value about to be returned.
+    #[cold]
+    #[inline(never)]
+    fn non_finite(&self, vr: u32, x: f64) -> String {
+        let what = declaration::variable::<M>(vr)
+            .map_or_else(|| "`time` (vr 0)".to_string(), |v| describe(v, vr));
+        format!(
+            "{what} is {x} at t = {}: a non-finite value is never returned",
+            self.time
+        )
     }
 
     /// fmi2DoStep: checks the communication point, step size and stop time,
@@ -869,4 +870,80 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
         .map(|s| s.to_string())
         .or_else(|| payload.downcast_ref::<String>().cloned())
         .unwrap_or_else(|| "non-text panic payload".into())
+}
+
+#[cfg(test)]
+mod tests {
+    use std::ffi::CStr;
+
+    use super::*;
+    use crate::spring::Spring;
+    use crate::state::ALL_STATES;
+
+    fn instance() -> Box<Instance<Spring>> {
+        Instance::new(Setup {
+            callback: Callback {
+                logger: None,
+                environment: std::ptr::null_mut(),
+            },
+            instance_name: "accepts",
+            guid: &declaration::guid::<Spring>(),
+            co_simulation: true,
+            logging_on: false,
+        })
+        .expect("the spring instantiates")
+    }
+
+    /// The step path's check (the table) accepts exactly the values the
+    /// declaration's checks find no fault in: every value reference (and
+    /// two past the last), every state, values of every type inside, at and
+    /// outside the limits, non-finite, NULL and non-UTF-8.
+    #[test]
+    fn accepts_is_exactly_what_refusal_finds_no_fault_in() {
+        use Incoming::{Boolean, Integer, Real, String};
+        let mut i = instance();
+        let text = CString::new("spring 2").expect("no NUL");
+        let not_utf8: &CStr = c"\xff";
+        let values = [
+            Real(0.0),
+            Real(1.5),
+            Real(-1e300),
+            Real(1e300),
+            Real(f64::NAN),
+            Real(f64::INFINITY),
+            Real(f64::NEG_INFINITY),
+            Integer(0),
+            Integer(2),
+            Integer(3),
+            Integer(-1),
+            Integer(i32::MIN),
+            Integer(i32::MAX),
+            Boolean(true),
+            Boolean(false),
+            String(None),
+            String(Some(&text)),
+            String(Some(not_utf8)),
+        ];
+        let n = Spring::info().variables.len() as u32;
+        let (mut accepted, mut refused) = (0, 0);
+        for state in ALL_STATES {
+            i.state = state;
+            for vr in 0..=n + 2 {
+                for &v in &values {
+                    let fast = i.check_set(vr, v).is_ok();
+                    let slow = i.explain_set(vr, v).map(|v| v.name);
+                    assert_eq!(fast, slow.is_ok(), "vr {vr} in {state}, {v:?}: {slow:?}");
+                    if fast {
+                        accepted += 1;
+                    } else {
+                        refused += 1;
+                    }
+                }
+            }
+        }
+        assert!(
+            accepted >= 40 && refused >= 1000,
+            "{accepted} accepted, {refused} refused"
+        );
+    }
 }

@@ -27,6 +27,11 @@
 //!   early at a consistent time ([`ModelError::stopped`], e.g. a work limit)
 //!   makes it fmi2Discard: StepFailed, with fmi2LastSuccessfulTime telling
 //!   where it stands.
+//! - fmi2GetXxx and fmi2SetXxx read a compact table of the variables built
+//!   once per instance from the declarations (accessors, limits, the states
+//!   in which each may be set), not the declarations themselves; a value it
+//!   refuses is explained from the declaration, which stays the reference
+//!   (a test checks that both accept exactly the same values).
 //! - No NaN or infinity leaves an instance under fmi2OK: fmi2GetReal refuses
 //!   a non-finite value (fmi2Error naming the variable), and
 //!   fmi2ExitInitializationMode and fmi2DoStep run [`Model::check`].
@@ -42,6 +47,7 @@
 #![warn(missing_docs)]
 
 pub mod abi;
+mod access;
 pub mod build;
 pub mod declaration;
 pub mod doc;
@@ -330,3 +336,11 @@ macro_rules! __fmi2_forwarders {
         const _: $crate::fmi2::$ty = Some($name);
     };
 }
+
+// The unit tests' model: the integration tests' damped spring, which names
+// this crate `fmi2_export`.
+#[cfg(test)]
+extern crate self as fmi2_export;
+#[cfg(test)]
+#[path = "../tests/common/mod.rs"]
+mod spring;
