@@ -4,7 +4,8 @@
   each complete command in backquotes in the text (`cargo …`, `.venv/bin/…`,
   `tools/…`, `target/release/…`; a synopsis with placeholders is not one),
   runs from the repository root with bash and must exit 0. Outputs the commands
-  write under `out/` go to a temporary folder instead, and `target/` means the
+  write under `out/`, and the files they regenerate in `docs/data/` and
+  `docs/img`, go to a temporary folder instead, and `target/` means the
   cargo target directory of this run. Commands that cannot run inside the
   test suite are listed in SKIP with the reason; a pytest command of this
   suite's files only collects, a cargo test or bench command only builds
@@ -110,8 +111,12 @@ def runnable(command: str) -> str:
 
 
 def localized(command: str, out_dir) -> str:
-    """The command with its `out/` under `out_dir` and `target/` the target directory."""
+    """The command with its `out/` under `out_dir` and `target/` the target directory.
+    What the docs regenerate in `docs/data/` and `docs/img` goes to `out_dir` too, so
+    that a test run leaves the committed files as they are."""
     command = re.sub(r"(?<![\w/.])out/", f"{out_dir}/", command)
+    command = re.sub(r"(?<![\w/.])docs/data/", f"{out_dir}/", command)
+    command = re.sub(r"(?<![\w/.])docs/img\b", f"{out_dir}/img", command)
     return re.sub(r"(?<![\w/.=])target/", f"{target_dir()}/", command)
 
 
