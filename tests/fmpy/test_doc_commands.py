@@ -37,8 +37,6 @@ SKIP = {
         "needs a scheduler on another machine (SCHEDULER is a placeholder)",
     "tools/fuzz-valgrind 8": "runs the fuzz tests under valgrind, minutes long "
         "(docs/RELIABILITY.md states its result)",
-    "tools/instructions": "needs valgrind, which the test machine need not have "
-        "(docs/PERFORMANCE.md states its result)",
 }
 
 
