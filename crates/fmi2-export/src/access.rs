@@ -3,10 +3,12 @@
 //! one table per instance.
 //!
 //! A declaration ([`Variable`]) carries what the XML and the documentation
-//! need (names, description, units, dependencies) and is several cache lines
-//! long; a master gets and sets dozens of values at every communication
-//! point. Reading them through this table touches a few contiguous lines
-//! instead, and each check is a comparison or a bit test. The declarations
+//! need (names, description, units, dependencies): 136 bytes on a 64-bit
+//! target, against 48 for an entry of the table (test
+//! `an_entry_is_at_most_48_bytes_and_under_half_a_declaration`); a master
+//! gets and sets dozens of values at every communication point. Reading them
+//! through this table touches fewer, contiguous cache lines, and each check
+//! is a comparison or a bit test. The declarations
 //! stay the reference: the table is built from them ([`table`]), and a value
 //! the table refuses is explained from them (`Instance::refusal`).
 
@@ -189,5 +191,27 @@ pub(crate) fn settable_in<M>(v: &Variable<M>, state: State) -> bool {
             Init => v.effective_initial() == Some(Initial::Exact),
             _ => false,
         },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spring::Spring;
+
+    /// The point of the table: an entry is a fraction of a declaration, so
+    /// a get or set of many values reads few cache lines.
+    #[test]
+    fn an_entry_is_at_most_48_bytes_and_under_half_a_declaration() {
+        let (entry, declaration) = (
+            std::mem::size_of::<Access<Spring>>(),
+            std::mem::size_of::<Variable<Spring>>(),
+        );
+        println!("table entry {entry} B, declaration {declaration} B");
+        assert!(entry <= 48, "{entry}");
+        assert!(
+            2 * entry <= declaration,
+            "{entry} B against {declaration} B"
+        );
     }
 }
