@@ -265,7 +265,7 @@ fn controller_step_ns(fmu: &[u8], order: i32, steps: usize) -> Result<f64, Bench
     s.setup_experiment(0.0, steps as f64 * H)?;
     s.enter_initialization(0.0)?;
     let x = Plant::new(PlantParams::default())
-        .map_err(|e| BenchError::Monolithic(e.to_string()))?
+        .map_err(monolithic)?
         .initial_state();
     let state = vrs(&s, &STATE)?;
     let applied = vrs(&s, &APPLIED_TAU)?;
@@ -283,13 +283,17 @@ fn controller_step_ns(fmu: &[u8], order: i32, steps: usize) -> Result<f64, Bench
     Ok(ns)
 }
 
+/// A failure of the monolithic loop (or of building its plant or controller).
+fn monolithic(e: impl std::fmt::Display) -> BenchError {
+    BenchError::Monolithic(e.to_string())
+}
+
 /// The monolithic floor: `n` steps of `h` of the default closed loop in
 /// Rust, no FMI, each step's state, τ and disturbance stored as the master
 /// stores its outputs. Returns the loop's time (s).
 pub fn monolithic_loop_s(n: usize, h: f64) -> Result<f64, BenchError> {
-    let fail = |e: &dyn std::fmt::Display| BenchError::Monolithic(e.to_string());
-    let plant = Plant::new(PlantParams::default()).map_err(|e| fail(&e))?;
-    let mut ctrl = Controller::new(ControllerParams::default()).map_err(|e| fail(&e))?;
+    let plant = Plant::new(PlantParams::default()).map_err(monolithic)?;
+    let mut ctrl = Controller::new(ControllerParams::default()).map_err(monolithic)?;
     let mut rows: Vec<f64> = Vec::with_capacity((n + 1) * 25);
     let t0 = Instant::now();
     monolithic_loop(&plant, &mut ctrl, n, h, &mut rows)?;
@@ -309,23 +313,20 @@ fn monolithic_loop(
     h: f64,
     rows: &mut Vec<f64>,
 ) -> Result<(), BenchError> {
-    let fail = |e: &dyn std::fmt::Display| BenchError::Monolithic(e.to_string());
     let ext = ReferenceSample::default();
     let mut x = plant.initial_state();
     for k in 0..=n {
         let t = k as f64 * h;
         let c = ctrl
             .commit(t, &x, &ext, Sample::GAUSS_SEIDEL)
-            .map_err(|e| fail(&e))?;
+            .map_err(monolithic)?;
         let ev = plant.evaluate(t, &x, &c.tau);
         rows.push(t);
         rows.extend(x.iter());
         rows.extend(c.tau.iter());
         rows.extend(ev.disturbance.iter());
         if k < n {
-            plant
-                .integrate(t, h, &mut x, &c.tau)
-                .map_err(|e| fail(&e))?;
+            plant.integrate(t, h, &mut x, &c.tau).map_err(monolithic)?;
         }
     }
     Ok(())

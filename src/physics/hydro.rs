@@ -64,7 +64,8 @@ pub fn crossflow_drag(v_y: f64, v_z: f64, rho: f64, cd: f64, diameter: f64) -> (
 
 /// Add the rank-one added-mass contribution m h hᵀ of a strip whose normal
 /// velocity is h·ν (e.g. h = [0 0 1 y −x 0] for heave at point (x, y)):
-/// Inlined: it runs for every wetted strip of every right-hand side.
+/// M_A ← M_A + m h hᵀ. Inlined: it runs for every wetted strip of every
+/// right-hand side.
 #[inline]
 pub fn add_rank_one(m_a: &mut Matrix6<f64>, m: f64, h: &Vector6<f64>) {
     *m_a += (h * h.transpose()) * m;
