@@ -62,7 +62,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .collect();
         writeln!(w, "{}", row.join(","))?;
         if k < n {
-            plant.integrate(t, h, &mut x, &c.tau)?;
+            // Over [t_k, t_k+1], as an FMI master steps (t_k+1 − t_k, which
+            // differs from h in the last bit).
+            plant.integrate(t, (k + 1) as f64 * h - t, &mut x, &c.tau)?;
         }
     }
     Ok(())

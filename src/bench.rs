@@ -16,7 +16,8 @@
 //! - the closed loop of the package through the master ([`crate::master::run`],
 //!   its communication loop alone) and the same loop called directly in Rust,
 //!   the monolithic floor: [`Plant`] and [`Controller`] in the order of a
-//!   Gauss–Seidel master, every output stored per step as the master does;
+//!   Gauss–Seidel master, stepping over the master's t_{k+1} − t_k (the two
+//!   loops compute the same numbers bit for bit), each step's row stored;
 //! - the whole `uaav run` process against the whole process of the
 //!   monolithic example (`examples/closed_loop`, results written to a file);
 //! - when a Python with fmpy is found: the loop driven from fmpy (the batch
@@ -326,7 +327,10 @@ fn monolithic_loop(
         rows.extend(c.tau.iter());
         rows.extend(ev.disturbance.iter());
         if k < n {
-            plant.integrate(t, h, &mut x, &c.tau).map_err(monolithic)?;
+            // Over [t_k, t_k+1] of the grid, as the master steps (its
+            // step size is t_k+1 − t_k, not h: the two differ in the last bit).
+            let dt = (k + 1) as f64 * h - t;
+            plant.integrate(t, dt, &mut x, &c.tau).map_err(monolithic)?;
         }
     }
     Ok(())

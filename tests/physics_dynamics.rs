@@ -334,7 +334,7 @@ fn constant_thrust_passes_phases() {
 
 /// mass_matrix and generalized_forces reproduce evaluate's ν̇:
 /// M ν̇ = τ + τ_dist + F, at poses in all three phases, and M is symmetric
-/// positive definite.
+/// positive definite; mass_and_forces returns evaluate's M and F exactly.
 #[test]
 fn nominal_model_api_consistent() {
     let plant = Plant::new(PlantParams::default()).unwrap();
@@ -351,6 +351,10 @@ fn nominal_model_api_consistent() {
         assert_eq!(m, e.mass_matrix);
         assert!((m - m.transpose()).abs().max() < 1e-12 && m.cholesky().is_some());
         let f = plant.generalized_forces(t, &x);
+        // The controller's path: both sides at once, bit for bit evaluate's.
+        let (m_both, f_both) = plant.mass_and_forces(t, &x);
+        assert_eq!((m_both, f_both), (e.mass_matrix, e.generalized_forces));
+        assert_eq!(f, e.generalized_forces);
         let nu_dot = e.xdot.fixed_rows::<6>(6).into_owned();
         let res = m * nu_dot - (tau + e.disturbance + f);
         assert!(res.abs().max() < 1e-9, "residual {res} at z={z}");

@@ -14,6 +14,7 @@ use super::model::{f1, f1_dtheta};
 
 /// Tracking error e₁ = x₁ − x₁d (eq 15); the pitch component is wrapped to
 /// (−π, π].
+#[inline]
 pub fn tracking_error(x1: &Vector4<f64>, x1d: &Vector4<f64>) -> Vector4<f64> {
     let mut e = x1 - x1d;
     e[3] = wrap_angle(e[3]);
@@ -32,6 +33,7 @@ pub fn wrap_angle(a: f64) -> f64 {
 }
 
 /// Virtual control of eq 17: α₁ = f₁(θ)⁻¹(−k₁e₁ + ẋ₁d) = f₁ᵀ(−k₁e₁ + ẋ₁d).
+#[inline]
 pub fn virtual_control(
     k1: f64,
     theta: f64,
@@ -44,6 +46,7 @@ pub fn virtual_control(
 /// Analytic α̇₁ (eq 21, with the ḟ₁ term that eq 21 omits):
 /// α̇₁ = q (∂f₁/∂θ)ᵀ(−k₁e₁ + ẋ₁d) + f₁ᵀ(−k₁ė₁ + ẍ₁d), ė₁ = f₁x₂ − ẋ₁d
 /// (θ̇ = q, the last component of x₂).
+#[inline]
 pub fn alpha1_dot(
     k1: f64,
     theta: f64,
@@ -66,6 +69,7 @@ pub fn alpha1_dot(
 ///
 /// Returns the generalized force on [X Y Z M].
 #[allow(clippy::too_many_arguments)]
+#[inline]
 pub fn control_law(
     m4: &Matrix4<f64>,
     f2: &Vector4<f64>,
@@ -83,6 +87,7 @@ pub fn control_law(
 
 /// Lyapunov function of eq 19: V₂ = ½(e₁ᵀe₁ + e₂ᵀe₂) (with the command
 /// filter, e₁ → ṽ₁ and e₂ = x₂ − α₁^f).
+#[inline]
 pub fn lyapunov(e1: &Vector4<f64>, e2: &Vector4<f64>) -> f64 {
     0.5 * (e1.norm_squared() + e2.norm_squared())
 }

@@ -124,6 +124,7 @@ impl Default for RollYawParams {
 /// body axes: at θ = 40° the body roll and yaw rates both move φ and ψ, and
 /// a PD that paired φ with p and ψ with r would fight itself. For constant θ,
 /// ½ωᵀIω + ½eᵀK_p e is a Lyapunov function (its derivative −ωᵀK_dω).
+#[inline]
 pub fn roll_yaw_pd(g: &RollYawParams, x: &State) -> (f64, f64) {
     let (phi, psi) = (wrap_angle(x[3]), wrap_angle(x[5]));
     let (st, ct) = x[4].sin_cos();

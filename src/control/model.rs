@@ -27,6 +27,7 @@ use nalgebra::{Matrix4, Vector4};
 ///        [ −sθ  0  cθ  0 ]      ż = −sθ u + cθ w, θ̇ = q.
 ///        [   0  0   0  1 ]
 /// ```
+#[inline]
 pub fn f1(theta: f64) -> Matrix4<f64> {
     let (s, c) = theta.sin_cos();
     #[rustfmt::skip]
@@ -47,6 +48,7 @@ pub fn f1(theta: f64) -> Matrix4<f64> {
 ///            [ −cθ  0  −sθ  0 ]
 ///            [   0  0    0  0 ]
 /// ```
+#[inline]
 pub fn f1_dtheta(theta: f64) -> Matrix4<f64> {
     let (s, c) = theta.sin_cos();
     #[rustfmt::skip]

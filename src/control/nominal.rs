@@ -1,7 +1,7 @@
 //! The controller's nominal model: the plant physics (docs/design.md §3) with the
 //! controller's own parameter set, in calm water, reduced to eq 14 (see
 //! [`super::model`] for the reduction).
-use nalgebra::{Matrix4, Vector4, Vector6};
+use nalgebra::{Matrix4, Vector4};
 use serde::{Deserialize, Serialize};
 
 use super::model::{f1, invert_mass, Nominal4, NominalDynamics};
@@ -56,12 +56,13 @@ impl NominalDynamics for NominalModel {
     /// M₄ = rows/columns [0 1 2 4] of M_RB + M_A at the projected pose,
     /// B = M₄⁻¹, f₂ = B F₄ with F₄ the same rows of the plant's
     /// `generalized_forces` (Coriolis, damping, lift, restoring) at the
-    /// projected state; one hydrodynamic evaluation.
+    /// projected state; one hydrodynamic evaluation
+    /// ([`Plant::mass_and_forces`]: the plant's ν̇ is not solved for).
     fn terms(&self, t: f64, x1: &Vector4<f64>, x2: &Vector4<f64>) -> Nominal4 {
         let x = Self::projected_state(x1, x2);
-        let ev = self.plant.evaluate(t, &x, &Vector6::zeros());
-        let m4 = Matrix4::from_fn(|i, j| ev.mass_matrix[(DOF4[i], DOF4[j])]);
-        let g4 = Vector4::from_fn(|i, _| ev.generalized_forces[DOF4[i]]);
+        let (m, forces) = self.plant.mass_and_forces(t, &x);
+        let m4 = Matrix4::from_fn(|i, j| m[(DOF4[i], DOF4[j])]);
+        let g4 = Vector4::from_fn(|i, _| forces[DOF4[i]]);
         let b = invert_mass(&m4);
         Nominal4 { f2: b * g4, b, m4 }
     }

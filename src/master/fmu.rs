@@ -224,6 +224,7 @@ impl Slave {
 
     /// Turns the result of an fmi2 call into the master's error, with the
     /// messages the FMU logged meanwhile.
+    #[inline]
     fn check(
         &self,
         function: &'static str,
@@ -232,20 +233,31 @@ impl Slave {
     ) -> Result<(), MasterError> {
         match r {
             Ok(Fmi2Res::OK | Fmi2Res::Warning) => Ok(()),
-            Ok(Fmi2Res::Pending) => Err(MasterError::Fmi {
-                component: self.name.clone(),
-                function,
-                time,
-                status: "fmi2Pending (asynchronous steps are not supported)".into(),
-                messages: take_messages(),
-            }),
-            Err(e) => Err(MasterError::Fmi {
-                component: self.name.clone(),
-                function,
-                time,
-                status: status_name(&e),
-                messages: take_messages(),
-            }),
+            r => Err(self.failure(function, time, r)),
+        }
+    }
+
+    /// The error of a status [`Slave::check`] does not accept (out of line:
+    /// the step path only tests the status).
+    #[cold]
+    #[inline(never)]
+    fn failure(
+        &self,
+        function: &'static str,
+        time: Option<f64>,
+        r: Result<Fmi2Res, Fmi2Error>,
+    ) -> MasterError {
+        let status = match r {
+            Err(e) => status_name(&e),
+            // The one success status `check` refuses.
+            Ok(_) => "fmi2Pending (asynchronous steps are not supported)".into(),
+        };
+        MasterError::Fmi {
+            component: self.name.clone(),
+            function,
+            time,
+            status,
+            messages: take_messages(),
         }
     }
 

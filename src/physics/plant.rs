@@ -206,17 +206,40 @@ impl Plant {
     /// F(x, t) = −C_RB(ν)ν − C_A(ν)ν − D(ν)ν − g(η, t) − Ṁ_A⁺ν (D includes wing
     /// lift), so that M(η, t) ν̇ = τ + τ_dist + F.
     pub fn generalized_forces(&self, t: f64, x: &State) -> Vector6<f64> {
+        self.terms(t, x).forces
+    }
+
+    /// M(η, t) = M_RB + M_A(η, t) and F(x, t) (as [`Plant::generalized_forces`])
+    /// from one hydrodynamic evaluation: the two sides of M ν̇ = τ + τ_dist + F
+    /// but τ_dist, bit for bit the `mass_matrix` and `generalized_forces` of
+    /// [`Plant::evaluate`], without solving for ν̇ (what a model-based
+    /// controller needs of the plant).
+    pub fn mass_and_forces(&self, t: f64, x: &State) -> (Matrix6<f64>, Vector6<f64>) {
+        let terms = self.terms(t, x);
+        (self.m_rb + terms.hs.added_mass, terms.forces)
+    }
+
+    /// The hydro state at (t, x) and F(x, t) with what it is built of,
+    /// shared by [`Plant::evaluate`], [`Plant::mass_and_forces`] and
+    /// [`Plant::generalized_forces`] (inlined into each).
+    #[inline(always)]
+    fn terms(&self, t: f64, x: &State) -> Terms {
         let (eta, nu) = split(x);
         let r = rotation(eta[3], eta[4], eta[5]);
         let pos = Vector3::new(eta[0], eta[1], eta[2]);
         let hs = hydro_state(&self.context(), t, &pos, &r, &nu);
-        self.forces_of(&hs, &r, &nu)
-    }
-
-    fn forces_of(&self, hs: &HydroState, r: &Matrix3<f64>, nu: &Vector6<f64>) -> Vector6<f64> {
-        let crb = c_rb(&self.params.vehicle, nu) * nu;
-        let ca = coriolis_vector(&hs.added_mass, nu);
-        -crb - ca + hs.damping + hs.entry_momentum - self.restoring_of(hs, r)
+        let restoring = self.restoring_of(&hs, &r);
+        let crb = c_rb(&self.params.vehicle, &nu) * nu;
+        let ca = coriolis_vector(&hs.added_mass, &nu);
+        let forces = -crb - ca + hs.damping + hs.entry_momentum - restoring;
+        Terms {
+            eta,
+            nu,
+            r,
+            hs,
+            restoring,
+            forces,
+        }
     }
 
     /// τ_dist at (t, x) of a hydro state (see the module doc for its content).
@@ -240,14 +263,14 @@ impl Plant {
 
     /// Full right-hand side and diagnostics at (t, x) with control τ.
     pub fn evaluate(&self, t: f64, x: &State, tau: &Vector6<f64>) -> Evaluation {
-        let (eta, nu) = split(x);
-        let r = rotation(eta[3], eta[4], eta[5]);
-        let pos = Vector3::new(eta[0], eta[1], eta[2]);
-        let hs = hydro_state(&self.context(), t, &pos, &r, &nu);
-        let restoring = self.restoring_of(&hs, &r);
-        let crb = c_rb(&self.params.vehicle, &nu) * nu;
-        let ca = coriolis_vector(&hs.added_mass, &nu);
-        let forces = -crb - ca + hs.damping + hs.entry_momentum - restoring;
+        let Terms {
+            eta,
+            nu,
+            r,
+            hs,
+            restoring,
+            forces,
+        } = self.terms(t, x);
         let dist = self.disturbance_of(t, &r, &nu, &hs);
         let m = self.m_rb + hs.added_mass;
         let rhs = tau + dist + forces;
@@ -358,6 +381,19 @@ impl Plant {
         let moment_z = pos.z * hs.wetted_volume + (r * hs.first_moment).z;
         kinetic - v.mass * e.gravity * z_cg + e.rho_water * e.gravity * moment_z
     }
+}
+
+/// What [`Plant::terms`] computes once for the rest of an evaluation.
+struct Terms {
+    eta: Vector6<f64>,
+    nu: Vector6<f64>,
+    /// R(φ, θ, ψ), body to NED.
+    r: Matrix3<f64>,
+    hs: HydroState,
+    /// g(η, t).
+    restoring: Vector6<f64>,
+    /// F(x, t).
+    forces: Vector6<f64>,
 }
 
 /// Split x into (η, ν).

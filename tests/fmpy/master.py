@@ -13,7 +13,9 @@ row is read after the exchange.
 Jacobi: every output is read first (that is the row: the controller's
 outputs are then its outputs at t_k for the inputs of t_{k-1}), then every
 input is set, then both step.
-Communication points are t_k = start + k*h.
+Communication points are t_k = start + k*h; step k goes from t_k over
+t_{k+1} - t_k (not h: the two differ in the last bit), as `uaav run` and
+examples/closed_loop.rs step, so that all three compute the same numbers.
 
 A third-party FMU in either place needs the interface's names; the
 connections and records are those both FMUs have (e.g. a plant without
@@ -127,8 +129,9 @@ def run(plant_fmu, controller_fmu, scheme="gauss-seidel", stop=2.5, step=1e-3,
                 plant.fmu.setReal(tau_in, tau)
             if k == n:
                 break
-            plant.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)
-            ctrl.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=step)
+            dt = (k + 1) * step - t
+            plant.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=dt)
+            ctrl.fmu.doStep(currentCommunicationPoint=t, communicationStepSize=dt)
         return Result(times, dict(zip(precord, prow.T)), dict(zip(crecord, crow.T)))
     finally:
         plant.close()

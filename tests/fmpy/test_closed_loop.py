@@ -54,13 +54,19 @@ def relative_errors(res):
 
 
 def test_gauss_seidel_master_reproduces_the_monolithic_run(gs1):
-    """The FMI loop against the same loop without FMI (examples/closed_loop.rs):
-    the same numbers over the whole run (README: 2e-15), asserted to 1e-9."""
+    """The FMI loop against the same loop without FMI (examples/closed_loop.rs),
+    both stepping over t_{k+1} - t_k: the same numbers, bit for bit (README),
+    for the state, tau, the disturbance, its estimate and the immersion."""
     mono = monolithic(1)
-    assert np.allclose(mono["time"], gs1.time, atol=1e-12)
-    diffs = {n: float(np.max(np.abs(mono[n] - gs1.plant[n]))) for n in master.STATE}
-    print("state difference over the run:", {n: f"{d:.2e}" for n, d in diffs.items()})
-    assert max(diffs.values()) < 1e-9
+    assert np.array_equal(mono["time"], gs1.time)
+    pairs = [(n, gs1.plant) for n in master.STATE + ["immersion"]]
+    pairs += [(n, gs1.plant) for n in mono if n.startswith("disturbance.")]
+    pairs += [(n, gs1.controller) for n in mono if n.startswith(("tau.", "disturbanceEstimate."))]
+    differ = {n: float(np.max(np.abs(mono[n] - side[n]))) for n, side in pairs
+              if not np.array_equal(mono[n], side[n])}
+    print(f"{len(pairs)} columns compared; differing: {differ}")
+    assert len(pairs) == 12 + 1 + 6 + 6 + 4
+    assert not differ
 
 
 def test_phase_timings_match_the_paper(gs1):
