@@ -413,8 +413,15 @@ pub unsafe fn set_real<M: Model>(
     nvr: usize,
     value: *const fmi2Real,
 ) -> fmi2Status {
-    // SAFETY: forwarded contract.
-    unsafe { set::<M, _>(c, Function::SetReal, vr, nvr, value, Incoming::Real) }
+    // SAFETY: `c` per the module contract.
+    unsafe {
+        with::<M>(c, Function::SetReal, |i| {
+            non_null(vr, nvr, "vr[]")?;
+            non_null(value, nvr, "value[]")?;
+            // SAFETY: `nvr` elements at both, checked non-NULL.
+            i.set_real(slice(vr, nvr), slice(value, nvr))
+        })
+    }
 }
 
 /// `fmi2SetInteger`.

@@ -31,6 +31,14 @@ pub(crate) const ERROR: fmi2Status = fmi2Status_fmi2Error;
 /// `fmi2Fatal`.
 pub(crate) const FATAL: fmi2Status = fmi2Status_fmi2Fatal;
 
+/// The most values of one fmi2SetReal whose setters [`Instance::set_real`]
+/// keeps on the stack between its checking and its applying pass (a master
+/// sets the inputs of a connection run in one call: 18 in the UAAV loop).
+const SET_BATCH: usize = 32;
+
+/// The setter of a Real variable.
+type RealSetter<M> = fn(&mut M, f64);
+
 /// Relative tolerance of the communication-point and stop-time checks,
 /// applied to `max(|t|, 1 s)`.
 pub const TIME_RTOL: f64 = 1e-9;
@@ -412,6 +420,38 @@ impl<M: Model> Instance<M> {
             }
             self.model.parameters_changed(self.time);
         }
+        Ok(OK)
+    }
+
+    /// fmi2SetReal: [`Instance::set`] for Real values. The checking pass
+    /// keeps each value's setter (for up to [`SET_BATCH`] values), so the
+    /// applying pass calls them without looking the variables up again; a
+    /// longer call, or one that retunes a parameter at a communication
+    /// point (the model is then backed up and revalidated), takes
+    /// [`Instance::set`].
+    pub(crate) fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Outcome {
+        debug_assert_eq!(vrs.len(), values.len());
+        if vrs.len() > SET_BATCH {
+            return self.set(vrs, |k| Incoming::Real(values[k]));
+        }
+        let mut setters: [Option<RealSetter<M>>; SET_BATCH] = [None; SET_BATCH];
+        let mut retune = false;
+        for ((slot, &vr), &x) in setters.iter_mut().zip(vrs).zip(values) {
+            let a = self.check_set(vr, Incoming::Real(x))?;
+            retune |= a.parameter;
+            if let Kind::Real { set, .. } = a.kind {
+                *slot = set;
+            }
+        }
+        if retune && self.state == State::StepComplete {
+            return self.set(vrs, |k| Incoming::Real(values[k]));
+        }
+        for (set, &x) in setters.iter().zip(values) {
+            if let Some(set) = set {
+                set(&mut self.model, x);
+            }
+        }
+        self.dirty = true;
         Ok(OK)
     }
 
@@ -945,5 +985,48 @@ mod tests {
             accepted >= 40 && refused >= 1000,
             "{accepted} accepted, {refused} refused"
         );
+    }
+
+    /// fmi2SetReal's own path (`set_real`) does what the generic `set` does
+    /// with the same values: the outcome, the message of a refusal, the
+    /// parameters and input afterwards and the outputs' staleness; for
+    /// calls within and beyond [`SET_BATCH`], a refused value anywhere in
+    /// the call (nothing applied), and parameters retuned at a
+    /// communication point, valid and not (the old values kept).
+    #[test]
+    fn set_real_does_what_set_does() {
+        // Value references of the spring: mass 1, stiffness 2, damping 3,
+        // x0 4, force 5, x 6 (an output).
+        let many: Vec<u32> = vec![5; SET_BATCH + 8];
+        let ramp: Vec<f64> = (0..many.len()).map(|k| k as f64).collect();
+        let mut bad_late = ramp.clone();
+        *bad_late.last_mut().expect("not empty") = 2e6;
+        let cases: [(State, &[u32], &[f64]); 9] = [
+            (State::Instantiated, &[1, 5], &[2.0, 3.0]),
+            (State::Instantiated, &[5, 6], &[1.0, 1.0]),
+            (State::Instantiated, &[5, 1], &[1.0, 2e7]),
+            (State::Instantiated, &[5], &[f64::NAN]),
+            (State::Instantiated, &many, &ramp),
+            (State::Instantiated, &many, &bad_late),
+            (State::StepComplete, &[2, 5], &[50.0, 4.0]),
+            (State::StepComplete, &[5, 2], &[4.0, 1e9]),
+            (State::StepComplete, &[1], &[2.0]),
+        ];
+        let fields = |i: &Instance<Spring>| {
+            let m = &i.model;
+            ([m.mass, m.stiffness, m.damping, m.x0, m.force], i.dirty)
+        };
+        for (state, vrs, values) in cases {
+            let (mut fast, mut slow) = (instance(), instance());
+            for i in [&mut fast, &mut slow] {
+                i.state = state;
+                i.dirty = false;
+            }
+            let a = fast.set_real(vrs, values);
+            let b = slow.set(vrs, |k| Incoming::Real(values[k]));
+            let what = format!("{} values in {state}: {b:?}", vrs.len());
+            assert_eq!(a, b, "{what}");
+            assert_eq!(fields(&fast), fields(&slow), "{what}");
+        }
     }
 }
