@@ -271,6 +271,9 @@ fn time_at(start: f64, stop: f64, h: f64, n: usize, k: usize) -> f64 {
 struct Recorded {
     real_vrs: Vec<u32>,
     real_cols: Vec<usize>,
+    /// The first of `real_cols` when they are consecutive: the outputs are
+    /// then read straight into the row.
+    real_first: Option<usize>,
     int_vrs: Vec<u32>,
     int_cols: Vec<usize>,
     bool_vrs: Vec<u32>,
@@ -311,6 +314,10 @@ impl Recorded {
 
     /// Reads the recorded Real outputs into `row` (one fmi2GetReal).
     fn read_real(&mut self, s: &mut Slave, t: f64, row: &mut [f64]) -> Result<(), MasterError> {
+        if let Some(first) = self.real_first {
+            let n = self.real_vrs.len();
+            return s.get_real(&self.real_vrs, &mut row[first..first + n], t);
+        }
         if !self.real_vrs.is_empty() {
             self.real_buf.resize(self.real_vrs.len(), 0.0);
             s.get_real(&self.real_vrs, &mut self.real_buf, t)?;
@@ -343,6 +350,9 @@ enum Transfer {
         to: usize,
         /// The row columns of the source outputs.
         from_cols: Vec<usize>,
+        /// The first of `from_cols` when they are consecutive: the values
+        /// are then set straight from the row.
+        from_first: Option<usize>,
         to_vrs: Vec<u32>,
         buf: Vec<f64>,
         /// Some recorded Real output of `to` depends on one of these inputs.
@@ -399,6 +409,7 @@ fn transfers(
                 to_vrs,
                 buf,
                 invalidates,
+                ..
             }) if *from == a && *to == b => {
                 from_cols.push(source_col[j]);
                 to_vrs.push(l.to_vr);
@@ -409,13 +420,33 @@ fn transfers(
                 from: a,
                 to: b,
                 from_cols: vec![source_col[j]],
+                from_first: None,
                 to_vrs: vec![l.to_vr],
                 buf: vec![0.0],
                 invalidates: feeds,
             }),
         }
     }
+    for t in &mut out {
+        if let Transfer::Real {
+            from_cols,
+            from_first,
+            ..
+        } = t
+        {
+            *from_first = first_of_consecutive(from_cols);
+        }
+    }
     out
+}
+
+/// The first column of `cols` when they are consecutive (c, c + 1, …).
+fn first_of_consecutive(cols: &[usize]) -> Option<usize> {
+    let first = *cols.first()?;
+    cols.iter()
+        .enumerate()
+        .all(|(i, &c)| c == first + i)
+        .then_some(first)
 }
 
 /// What a Gauss–Seidel communication point has read so far.
@@ -443,6 +474,7 @@ impl Transfer {
                 from,
                 to,
                 from_cols,
+                from_first,
                 to_vrs,
                 buf,
                 invalidates,
@@ -451,10 +483,15 @@ impl Transfer {
                     x.recorded[*from].read_real(&mut slaves[*from], t, x.row)?;
                     x.fresh[*from] = true;
                 }
-                for (b, &c) in buf.iter_mut().zip(from_cols.iter()) {
-                    *b = x.row[c];
+                if let Some(first) = *from_first {
+                    let values = &x.row[first..first + to_vrs.len()];
+                    slaves[*to].set_real(to_vrs, values, t)?;
+                } else {
+                    for (b, &c) in buf.iter_mut().zip(from_cols.iter()) {
+                        *b = x.row[c];
+                    }
+                    slaves[*to].set_real(to_vrs, buf, t)?;
                 }
-                slaves[*to].set_real(to_vrs, buf, t)?;
                 if *invalidates {
                     x.fresh[*to] = false;
                 }
@@ -767,6 +804,7 @@ pub fn run(config: &RunConfig) -> Result<RunResult, MasterError> {
         let mut r = Recorded {
             real_vrs: Vec::new(),
             real_cols: Vec::new(),
+            real_first: None,
             int_vrs: Vec::new(),
             int_cols: Vec::new(),
             bool_vrs: Vec::new(),
@@ -795,6 +833,7 @@ pub fn run(config: &RunConfig) -> Result<RunResult, MasterError> {
             );
             columns.push(format!("{}.{}", s.name, v.name));
         }
+        r.real_first = first_of_consecutive(&r.real_cols);
         recorded.push(r);
     }
     let ncol = columns.len();
@@ -906,4 +945,19 @@ pub fn run(config: &RunConfig) -> Result<RunResult, MasterError> {
         loop_time_s,
         load_time_s,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::first_of_consecutive;
+
+    #[test]
+    fn consecutive_columns_are_found_and_gaps_refused() {
+        assert_eq!(first_of_consecutive(&[4, 5, 6]), Some(4));
+        assert_eq!(first_of_consecutive(&[7]), Some(7));
+        assert_eq!(first_of_consecutive(&[]), None);
+        assert_eq!(first_of_consecutive(&[1, 2, 4]), None);
+        assert_eq!(first_of_consecutive(&[3, 2]), None);
+        assert_eq!(first_of_consecutive(&[2, 2]), None);
+    }
 }
