@@ -10,7 +10,7 @@
 use std::io::Write;
 
 use uaav::control::{Controller, ControllerParams, ObserverOrder, ReferenceSample, Sample};
-use uaav::physics::{Plant, PlantParams};
+use uaav::physics::{Diagnosis, Plant, PlantParams};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut order = ObserverOrder::First;
@@ -48,23 +48,27 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         w,
         "time,{states},tau.X,tau.Y,tau.Z,tau.K,tau.M,tau.N,{dist},{est},immersion"
     )?;
+    // The diagnosis of the current point: evaluated at the start, then what
+    // each step reports of its end (as the plant FMU's outputs).
+    let mut diagnosis = None;
     for k in 0..=n {
         let t = k as f64 * h;
         let c = ctrl.commit(t, &x, &ext, Sample::GAUSS_SEIDEL)?;
-        let ev = plant.evaluate(t, &x, &c.tau);
+        let d = diagnosis.unwrap_or_else(|| Diagnosis::from(&plant.evaluate(t, &x, &c.tau)));
         let row: Vec<String> = std::iter::once(t)
             .chain(x.iter().copied())
             .chain(c.tau.iter().copied())
-            .chain(ev.disturbance.iter().copied())
+            .chain(d.disturbance.iter().copied())
             .chain(c.disturbance_estimate.iter().copied())
-            .chain(std::iter::once(ev.immersion))
+            .chain(std::iter::once(d.immersion))
             .map(|v| format!("{v:e}"))
             .collect();
         writeln!(w, "{}", row.join(","))?;
         if k < n {
             // Over [t_k, t_k+1], as an FMI master steps (t_k+1 − t_k, which
             // differs from h in the last bit).
-            plant.integrate(t, (k + 1) as f64 * h - t, &mut x, &c.tau)?;
+            let (_, end) = plant.integrate_diagnosed(t, (k + 1) as f64 * h - t, &mut x, &c.tau)?;
+            diagnosis = Some(end);
         }
     }
     Ok(())

@@ -316,21 +316,27 @@ fn monolithic_loop(
 ) -> Result<(), BenchError> {
     let ext = ReferenceSample::default();
     let mut x = plant.initial_state();
+    // The disturbance at the current point: evaluated at the start, then
+    // what each step reports of its end, as the plant FMU does.
+    let mut disturbance = None;
     for k in 0..=n {
         let t = k as f64 * h;
         let c = ctrl
             .commit(t, &x, &ext, Sample::GAUSS_SEIDEL)
             .map_err(monolithic)?;
-        let ev = plant.evaluate(t, &x, &c.tau);
+        let d = disturbance.unwrap_or_else(|| plant.evaluate(t, &x, &c.tau).disturbance);
         rows.push(t);
         rows.extend(x.iter());
         rows.extend(c.tau.iter());
-        rows.extend(ev.disturbance.iter());
+        rows.extend(d.iter());
         if k < n {
             // Over [t_k, t_k+1] of the grid, as the master steps (its
             // step size is t_k+1 − t_k, not h: the two differ in the last bit).
             let dt = (k + 1) as f64 * h - t;
-            plant.integrate(t, dt, &mut x, &c.tau).map_err(monolithic)?;
+            let (_, end) = plant
+                .integrate_diagnosed(t, dt, &mut x, &c.tau)
+                .map_err(monolithic)?;
+            disturbance = Some(end.disturbance);
         }
     }
     Ok(())

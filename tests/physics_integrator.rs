@@ -171,3 +171,36 @@ fn step_lands_exactly() {
     assert!(rep.accepted >= 3, "max step 5 ms should split the step");
     assert!(x.iter().all(|v| v.is_finite()));
 }
+
+/// `integrate_diagnosed` steps exactly as `integrate` and reports, for no
+/// evaluation more, what `evaluate` gives at the end state, bit for bit:
+/// every disturbance on (waves, so that the wave elevation is not zero),
+/// steps through the submerged, crossing and air phases.
+#[test]
+fn integrate_diagnosed_is_integrate_then_evaluate() {
+    let mut p = PlantParams::default();
+    p.waves.enabled = true;
+    p.wind.enabled = true;
+    p.synthetic.enabled = true;
+    let plant = Plant::new(p).unwrap();
+    let (mut a, mut b) = (plant.initial_state(), plant.initial_state());
+    let h = 1e-3;
+    let mut phases = Vec::new();
+    for k in 0..2500 {
+        let t = k as f64 * h;
+        let ra = plant.integrate(t, h, &mut a, &tau()).unwrap();
+        let (rb, d) = plant.integrate_diagnosed(t, h, &mut b, &tau()).unwrap();
+        assert_eq!(ra, rb, "step {k}");
+        assert_eq!(a, b, "step {k}");
+        let e = plant.evaluate(t + h, &a, &tau());
+        assert_eq!(d.immersion, e.immersion, "step {k}");
+        assert_eq!(d.phase, e.phase, "step {k}");
+        assert_eq!(d.disturbance, e.disturbance, "step {k}");
+        assert_eq!(d.wave_elevation, e.wave_elevation, "step {k}");
+        if phases.last() != Some(&d.phase) {
+            phases.push(d.phase);
+        }
+    }
+    println!("phases: {phases:?}");
+    assert!(phases.len() >= 2, "the run stays in one phase: {phases:?}");
+}

@@ -31,4 +31,4 @@ pub use params::{
     EnvironmentParams, InitialState, Numerics, ParamError, PlantParams, SyntheticParams,
     VehicleParams,
 };
-pub use plant::{Evaluation, Phase, Plant, State};
+pub use plant::{Diagnosis, Evaluation, Phase, Plant, State};

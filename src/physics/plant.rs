@@ -100,6 +100,32 @@ pub struct Evaluation {
     pub center_of_buoyancy: Vector3<f64>,
 }
 
+/// What an evaluation says of the state beyond ẋ that a plant reports as
+/// outputs (the FMU's `immersion`, `phase`, `disturbance.*`,
+/// `waveElevation`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Diagnosis {
+    /// λ, as [`Evaluation::immersion`].
+    pub immersion: f64,
+    /// Phase from λ.
+    pub phase: Phase,
+    /// τ_dist, as [`Evaluation::disturbance`].
+    pub disturbance: Vector6<f64>,
+    /// ζ at the body origin, as [`Evaluation::wave_elevation`].
+    pub wave_elevation: f64,
+}
+
+impl From<&Evaluation> for Diagnosis {
+    fn from(e: &Evaluation) -> Self {
+        Diagnosis {
+            immersion: e.immersion,
+            phase: e.phase,
+            disturbance: e.disturbance,
+            wave_elevation: e.wave_elevation,
+        }
+    }
+}
+
 /// Cost of the parts of one evaluation that do not depend on the
 /// resolution, in slice units ([`Plant::evaluation_cost`]).
 pub const FIXED_EVALUATION_COST: f64 = 16.0;
@@ -341,6 +367,17 @@ impl Plant {
         steps.clamp(64.0, 1e7) as u32
     }
 
+    /// The integrator's tolerances and step limits from `numerics`.
+    fn tolerances(&self) -> Tolerances {
+        let n = &self.params.numerics;
+        Tolerances {
+            rtol: n.rtol,
+            atol: n.atol,
+            max_step: n.max_step,
+            max_steps: self.max_internal_steps(),
+        }
+    }
+
     /// Integrate from `t` to exactly `t + h` with τ held, Dormand-Prince 5(4)
     /// with the tolerances of `numerics`; no heap allocation. At most
     /// [`Plant::max_internal_steps`] internal steps: beyond that the call
@@ -353,14 +390,42 @@ impl Plant {
         x: &mut State,
         tau: &Vector6<f64>,
     ) -> Result<StepReport, PhysicsError> {
-        let n = &self.params.numerics;
-        let tol = Tolerances {
-            rtol: n.rtol,
-            atol: n.atol,
-            max_step: n.max_step,
-            max_steps: self.max_internal_steps(),
-        };
+        let tol = self.tolerances();
         dopri5(|tt, xx| self.rhs(tt, xx, tau), t, h, x, &tol)
+    }
+
+    /// [`Plant::integrate`], and the [`Diagnosis`] at the end state (t + h
+    /// and the new `x`) bit for bit as [`Plant::evaluate`] gives it there,
+    /// for no evaluation more: the integrator's last right-hand side is
+    /// evaluated at that point (the first stage of the next step, FSAL),
+    /// where integrating and then evaluating costs one evaluation more. The
+    /// errors are those of [`Plant::integrate`] (after
+    /// [`PhysicsError::StepLimit`] `x` stands at the time reached, which
+    /// this diagnoses not: evaluate it there).
+    pub fn integrate_diagnosed(
+        &self,
+        t: f64,
+        h: f64,
+        x: &mut State,
+        tau: &Vector6<f64>,
+    ) -> Result<(StepReport, Diagnosis), PhysicsError> {
+        let tol = self.tolerances();
+        let mut last = None;
+        let report = dopri5(
+            |tt, xx| {
+                let e = self.evaluate(tt, xx, tau);
+                last = Some(Diagnosis::from(&e));
+                e.xdot
+            },
+            t,
+            h,
+            x,
+            &tol,
+        )?;
+        // dopri5 returns Ok right after accepting a step whose last stage
+        // it evaluated at (t + h, the new x).
+        let diagnosis = last.expect("dopri5 evaluates the right-hand side");
+        Ok((report, diagnosis))
     }
 
     /// Mechanical energy E = ½ νᵀ(M_RB + M_A)ν − W z_cg + B z_cb, with z_cg and

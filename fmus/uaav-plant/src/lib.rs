@@ -15,7 +15,7 @@ use nalgebra::Vector6;
 use serde::{Deserialize, Serialize};
 use uaav::physics::integrator::PhysicsError;
 use uaav::physics::params::{ParamError, PlantParams};
-use uaav::physics::plant::{Evaluation, Phase, Plant, State};
+use uaav::physics::plant::{Diagnosis, Phase, Plant, State};
 
 /// modelIdentifier: the name of the shared library inside the FMU.
 pub const MODEL_IDENTIFIER: &str = uaav::interface::PLANT_MODEL;
@@ -71,15 +71,15 @@ impl UaavPlant {
     /// Sets the outputs beyond x from an evaluation of `plant` at (t, x).
     fn diagnose(&mut self, plant: &Plant, t: f64) {
         let e = plant.evaluate(t, &self.x, &self.tau);
-        self.set_diagnosis(&e);
+        self.set_diagnosis(&Diagnosis::from(&e));
     }
 
-    /// Sets the outputs beyond x from the evaluation `e` at the state.
-    fn set_diagnosis(&mut self, e: &Evaluation) {
-        self.immersion = e.immersion;
-        self.phase = e.phase as i32;
-        self.disturbance = e.disturbance;
-        self.wave_elevation = e.wave_elevation;
+    /// Sets the outputs beyond x from the diagnosis `d` of the state.
+    fn set_diagnosis(&mut self, d: &Diagnosis) {
+        self.immersion = d.immersion;
+        self.phase = d.phase as i32;
+        self.disturbance = d.disturbance;
+        self.wave_elevation = d.wave_elevation;
     }
 }
 
@@ -128,17 +128,20 @@ impl Model for UaavPlant {
             .as_ref()
             .ok_or_else(|| ModelError::new("fmi2DoStep before initialization"))?;
         let before = self.phase;
-        let result = plant.integrate(t, h, &mut self.x, &self.tau);
-        let at = match result {
-            Ok(_) => Some(t + h),
+        // The outputs at t + h come with the step (its last right-hand
+        // side is evaluated there).
+        let result = plant.integrate_diagnosed(t, h, &mut self.x, &self.tau);
+        let diagnosis = match result {
+            Ok((_, d)) => Some(d),
             // The work limit: x stands at `reached`; the outputs follow it.
-            Err(PhysicsError::StepLimit { t: reached }) if reached > t => Some(reached),
+            Err(PhysicsError::StepLimit { t: reached }) if reached > t => Some(Diagnosis::from(
+                &plant.evaluate(reached, &self.x, &self.tau),
+            )),
             Err(_) => None,
         };
-        let evaluation = at.map(|at| plant.evaluate(at, &self.x, &self.tau));
-        if let Some(e) = evaluation {
+        if let Some(d) = diagnosis {
             self.applied = self.tau;
-            self.set_diagnosis(&e);
+            self.set_diagnosis(&d);
         }
         match result {
             Err(PhysicsError::StepLimit { t: reached }) if reached > t => {
