@@ -394,14 +394,13 @@ impl Plant {
         dopri5(|tt, xx| self.rhs(tt, xx, tau), t, h, x, &tol)
     }
 
-    /// [`Plant::integrate`], and the [`Diagnosis`] at the end state (t + h
-    /// and the new `x`) bit for bit as [`Plant::evaluate`] gives it there,
-    /// for no evaluation more: the integrator's last right-hand side is
-    /// evaluated at that point (the first stage of the next step, FSAL),
-    /// where integrating and then evaluating costs one evaluation more. The
-    /// errors are those of [`Plant::integrate`] (after
-    /// [`PhysicsError::StepLimit`] `x` stands at the time reached, which
-    /// this diagnoses not: evaluate it there).
+    /// [`Plant::integrate`], returning also the [`Diagnosis`] of the end
+    /// state (t + h, the new `x`), bit for bit what [`Plant::evaluate`] gives
+    /// there, at no extra cost: the integrator evaluates its last right-hand
+    /// side at that point (the first stage of a next step, FSAL), where
+    /// `integrate` and then `evaluate` cost one evaluation more. Errors as
+    /// [`Plant::integrate`]; after [`PhysicsError::StepLimit`] `x` stands at
+    /// the time reached, which has no diagnosis here (evaluate it there).
     pub fn integrate_diagnosed(
         &self,
         t: f64,
@@ -423,8 +422,9 @@ impl Plant {
             &tol,
         )?;
         // dopri5 returns Ok right after accepting a step whose last stage
-        // it evaluated at (t + h, the new x).
-        let diagnosis = last.expect("dopri5 evaluates the right-hand side");
+        // it evaluated at (t + h, the new x); it always evaluates, so the
+        // fallback is never taken.
+        let diagnosis = last.unwrap_or_else(|| Diagnosis::from(&self.evaluate(t + h, x, tau)));
         Ok((report, diagnosis))
     }
 
