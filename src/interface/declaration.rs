@@ -103,8 +103,10 @@ macro_rules! parameter_variable {
                 display_unit: None,
                 min: $min,
                 max: $max,
-                get: |m: &$model| m.$($root)+.$($path)+,
-                set: Some(|m: &mut $model, v: f64| m.$($root)+.$($path)+ = v),
+                get: ::fmi2_export::RealGet::Value(|m: &$model| m.$($root)+.$($path)+),
+                set: Some(::fmi2_export::RealSet::Value(
+                    |m: &mut $model, v: f64| m.$($root)+.$($path)+ = v,
+                )),
             },
             depends_on: &[],
         }

@@ -200,7 +200,7 @@ impl ProbeVariables {
             set_real: SET_STATES.map(|state| {
                 choose(vars, state, |v| match &v.value {
                     Value::Real { min, max, get, .. } => {
-                        let x = get(&start);
+                        let x = get.read(&start);
                         let x = if x.is_finite() { x } else { 0.0 };
                         Some(x.max(min.unwrap_or(f64::MIN)).min(max.unwrap_or(f64::MAX)))
                     }

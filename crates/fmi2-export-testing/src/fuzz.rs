@@ -175,7 +175,7 @@ impl Vars {
             .enumerate()
             .map(|(i, v)| {
                 let (kind, start) = match &v.value {
-                    Value::Real { get, .. } => (Kind::Real, get(&model)),
+                    Value::Real { get, .. } => (Kind::Real, get.read(&model)),
                     Value::Integer { get, .. } => (Kind::Integer, f64::from(get(&model))),
                     Value::Boolean { get, .. } => (Kind::Boolean, f64::from(u8::from(get(&model)))),
                     Value::String { .. } => (Kind::String, 0.0),

@@ -52,8 +52,8 @@ pub fn check_each_invalid_parameter_is_named<M: Model>(table: &[(&str, &str)]) -
     let mut checked = 0;
     for &(field, name) in table {
         let mut m = M::default();
-        match declared::<M>(name).value {
-            Value::Real { set: Some(set), .. } => set(&mut m, f64::NAN),
+        match &declared::<M>(name).value {
+            Value::Real { set: Some(set), .. } => set.write(&mut m, f64::NAN),
             Value::Integer { set: Some(set), .. } => set(&mut m, 0),
             Value::Boolean { .. } => continue,
             _ => panic!("{name} ({field}): not a settable Real, Integer or Boolean"),

@@ -3,9 +3,9 @@
 //! one table per instance.
 //!
 //! A declaration ([`Variable`]) carries what the XML and the documentation
-//! need (names, description, units, dependencies): 136 bytes on a 64-bit
-//! target, against 48 for an entry of the table (test
-//! `an_entry_is_at_most_48_bytes_and_under_half_a_declaration`); a master
+//! need (names, description, units, dependencies): 160 bytes on a 64-bit
+//! target, against 56 for an entry of the table (test
+//! `an_entry_is_at_most_56_bytes_and_under_half_a_declaration`); a master
 //! gets and sets dozens of values at every communication point. Reading them
 //! through this table touches fewer, contiguous cache lines, and each check
 //! is a comparison or a bit test. The declarations
@@ -14,7 +14,7 @@
 
 use std::ffi::CStr;
 
-use crate::model::{Causality, Initial, Model, Value, Variability, Variable};
+use crate::model::{Causality, Initial, Model, RealGet, RealSet, Value, Variability, Variable};
 use crate::state::{Mask, State, ALL_STATES};
 
 /// One variable as the step path sees it.
@@ -33,8 +33,8 @@ pub(crate) struct Access<M: 'static> {
 pub(crate) enum Kind<M: 'static> {
     /// `<Real>`.
     Real {
-        get: fn(&M) -> f64,
-        set: Option<fn(&mut M, f64)>,
+        get: Get<M>,
+        set: Option<Set<M>>,
         min: f64,
         max: f64,
     },
@@ -57,10 +57,100 @@ pub(crate) enum Kind<M: 'static> {
     },
 }
 
+/// How a Real is read ([`RealGet`] with the length of its run).
+pub(crate) enum Get<M: 'static> {
+    /// One call of a getter.
+    Value(fn(&M) -> f64),
+    /// Element `index` of the slice `slice` returns; the value references
+    /// `vr..vr + run` are the elements `index..index + run` of the same
+    /// slice (`run` ≥ 1: this entry and the ones after it), so a get of
+    /// consecutive value references reads them with one call.
+    Element {
+        slice: fn(&M) -> &[f64],
+        index: u32,
+        run: u16,
+    },
+}
+
+/// How a Real is stored ([`RealSet`] with the length of its run).
+pub(crate) enum Set<M: 'static> {
+    /// One call of a setter.
+    Value(fn(&mut M, f64)),
+    /// Element `index` of a block `set` stores into; the value references
+    /// `vr..vr + run` are its elements `index..index + run`.
+    Element {
+        set: fn(&mut M, usize, &[f64]),
+        index: u32,
+        run: u16,
+    },
+}
+
+/// How many of `vrs[k..]` a run of `run` entries starting at `vrs[k]`
+/// covers: the value references `vrs[k]`, `vrs[k] + 1`, … in a row, at
+/// most `run` (at least 1).
+#[inline(always)]
+pub(crate) fn covered(vrs: &[u32], k: usize, run: u16) -> usize {
+    let first = vrs[k];
+    let limit = (run as usize).min(vrs.len() - k);
+    let mut n = 1;
+    while n < limit && vrs[k + n] == first.wrapping_add(n as u32) {
+        n += 1;
+    }
+    n
+}
+
 /// The table of `M`: entry `vr − 1` for value reference `vr` (0 is `time`,
 /// which has no entry).
 pub(crate) fn table<M: Model>() -> Box<[Access<M>]> {
-    M::info().variables.iter().map(Access::of).collect()
+    let variables = M::info().variables;
+    let mut table: Box<[Access<M>]> = variables.iter().map(Access::of).collect();
+    // Runs, from the last entry back: an element continues the run of the
+    // next entry when that one is the next element of the same function.
+    for i in (0..table.len().saturating_sub(1)).rev() {
+        let (head, tail) = table.split_at_mut(i + 1);
+        let (this, next) = (&mut head[i].kind, &tail[0].kind);
+        if let (
+            Kind::Real { get, set, .. },
+            Kind::Real {
+                get: next_get,
+                set: next_set,
+                ..
+            },
+        ) = (this, next)
+        {
+            if let (
+                Get::Element {
+                    slice, index, run, ..
+                },
+                Get::Element {
+                    slice: s,
+                    index: j,
+                    run: r,
+                },
+            ) = (get, next_get)
+            {
+                if std::ptr::fn_addr_eq(*slice, *s) && j.checked_sub(*index) == Some(1) {
+                    *run = r.saturating_add(1);
+                }
+            }
+            if let (
+                Some(Set::Element {
+                    set: f, index, run, ..
+                }),
+                Some(Set::Element {
+                    set: g,
+                    index: j,
+                    run: r,
+                }),
+            ) = (set, next_set)
+            {
+                if std::ptr::fn_addr_eq(*f, *g) && j.checked_sub(*index) == Some(1) {
+                    *run = r.saturating_add(1);
+                }
+            }
+        }
+    }
+    table
 }
 
 impl<M: 'static> Access<M> {
@@ -68,10 +158,28 @@ impl<M: 'static> Access<M> {
     fn of(v: &Variable<M>) -> Self {
         let kind = match v.value {
             Value::Real {
-                get, set, min, max, ..
+                ref get,
+                ref set,
+                min,
+                max,
+                ..
             } => Kind::Real {
-                get,
-                set,
+                get: match *get {
+                    RealGet::Value(get) => Get::Value(get),
+                    RealGet::Element(slice, index) => Get::Element {
+                        slice,
+                        index: element(index),
+                        run: 1,
+                    },
+                },
+                set: set.as_ref().map(|set| match *set {
+                    RealSet::Value(set) => Set::Value(set),
+                    RealSet::Element(set, index) => Set::Element {
+                        set,
+                        index: element(index),
+                        run: 1,
+                    },
+                }),
                 min: min.unwrap_or(f64::NEG_INFINITY),
                 max: max.unwrap_or(f64::INFINITY),
             },
@@ -128,11 +236,27 @@ impl<M: 'static> Access<M> {
         }
     }
 
+    /// [`Access::accepts`] for a Real `x` in the state of bit `state`
+    /// ([`State::bit`]).
+    #[inline(always)]
+    pub fn accepts_real(&self, state: Mask, x: f64) -> bool {
+        self.settable & state != 0
+            && matches!(
+                self.kind,
+                Kind::Real { set: Some(_), min, max, .. } if x.is_finite() && x >= min && x <= max
+            )
+    }
+
     /// Stores an accepted value ([`Access::accepts`]).
     #[inline(always)]
     pub fn apply(&self, model: &mut M, value: Incoming<'_>) {
         match (&self.kind, value) {
-            (Kind::Real { set: Some(set), .. }, Incoming::Real(x)) => set(model, x),
+            (Kind::Real { set: Some(set), .. }, Incoming::Real(x)) => match *set {
+                Set::Value(set) => set(model, x),
+                Set::Element { set, index, .. } => {
+                    set(model, index as usize, std::slice::from_ref(&x))
+                }
+            },
             (Kind::Integer { set: Some(set), .. }, Incoming::Integer(x)) => set(model, x),
             (Kind::Boolean { set: Some(set), .. }, Incoming::Boolean(x)) => set(model, x),
             (Kind::String { set: Some(set), .. }, Incoming::String(Some(s))) => {
@@ -141,6 +265,12 @@ impl<M: 'static> Access<M> {
             _ => {}
         }
     }
+}
+
+/// An element index as the table keeps it ([`crate::check_declaration`]
+/// refuses an index beyond the slice, so one past `u32::MAX` never occurs).
+fn element(index: usize) -> u32 {
+    u32::try_from(index).unwrap_or(u32::MAX)
 }
 
 /// A value arriving through fmi2SetXxx.
@@ -202,13 +332,13 @@ mod tests {
     /// The point of the table: an entry is a fraction of a declaration, so
     /// a get or set of many values reads few cache lines.
     #[test]
-    fn an_entry_is_at_most_48_bytes_and_under_half_a_declaration() {
+    fn an_entry_is_at_most_56_bytes_and_under_half_a_declaration() {
         let (entry, declaration) = (
             std::mem::size_of::<Access<Spring>>(),
             std::mem::size_of::<Variable<Spring>>(),
         );
         println!("table entry {entry} B, declaration {declaration} B");
-        assert!(entry <= 48, "{entry}");
+        assert!(entry <= 56, "{entry}");
         assert!(
             2 * entry <= declaration,
             "{entry} B against {declaration} B"

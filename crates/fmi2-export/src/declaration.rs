@@ -3,7 +3,7 @@
 //! against the FMI 2.0 rules.
 
 use crate::logging::STANDARD_CATEGORIES;
-use crate::model::{Causality, Initial, Model, Value, Variability, Variable};
+use crate::model::{Causality, Initial, Model, RealGet, Value, Variability, Variable};
 
 /// The GUID of `M`: a 128-bit FNV-1a hash of everything in the declaration
 /// that defines the interface (identifier, and per variable its name, type,
@@ -279,7 +279,16 @@ pub fn check_declaration<M: Model>() -> Result<(), DeclarationError> {
                         p(format!("`{n}`: min {lo} > max {hi}"));
                     }
                 }
-                let s = get(&model);
+                if let RealGet::Element(slice, index) = get {
+                    let len = slice(&model).len();
+                    if *index >= len {
+                        p(format!(
+                            "`{n}`: element {index} of an array of {len} (its getter's slice)"
+                        ));
+                        continue;
+                    }
+                }
+                let s = get.read(&model);
                 if v.has_start()
                     && (!s.is_finite()
                         || min.is_some_and(|lo| s < lo)

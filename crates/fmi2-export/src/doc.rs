@@ -402,7 +402,7 @@ fn write_variables<M: Model>(w: &mut String) {
                 unit.unwrap_or("").to_string(),
                 min.map(real).unwrap_or_default(),
                 max.map(real).unwrap_or_default(),
-                real(get(&model)),
+                real(get.read(&model)),
             ),
             Value::Integer { min, max, get, .. } => (
                 String::new(),

@@ -13,7 +13,7 @@ use fmi_sys::fmi2::{
 };
 
 pub(crate) use crate::access::Incoming;
-use crate::access::{self, Access, Kind};
+use crate::access::{self, covered, Access, Get, Kind, Set};
 use crate::declaration;
 use crate::logging::{Callback, Logger};
 use crate::model::{Causality, Model, Value, Variable};
@@ -30,14 +30,6 @@ pub(crate) const DISCARD: fmi2Status = fmi2Status_fmi2Discard;
 pub(crate) const ERROR: fmi2Status = fmi2Status_fmi2Error;
 /// `fmi2Fatal`.
 pub(crate) const FATAL: fmi2Status = fmi2Status_fmi2Fatal;
-
-/// The most values of one fmi2SetReal whose setters [`Instance::set_real`]
-/// keeps on the stack between its checking and its applying pass (a master
-/// sets the inputs of a connection run in one call: 18 in the UAAV loop).
-const SET_BATCH: usize = 32;
-
-/// The setter of a Real variable.
-type RealSetter<M> = fn(&mut M, f64);
 
 /// Relative tolerance of the communication-point and stop-time checks,
 /// applied to `max(|t|, 1 s)`.
@@ -405,13 +397,63 @@ impl<M: Model> Instance<M> {
         for (k, &vr) in vrs.iter().enumerate() {
             retune |= self.check_set(vr, value(k))?.parameter;
         }
-        retune &= self.state == State::StepComplete;
-        let backup = retune.then(|| self.model.clone());
+        let backup = self.backup_for(retune);
         for (k, &vr) in vrs.iter().enumerate() {
             if let Some(a) = self.access.get((vr as usize).wrapping_sub(1)) {
                 a.apply(&mut self.model, value(k));
             }
         }
+        self.applied(backup)
+    }
+
+    /// fmi2SetReal: [`Instance::set`] for Real values, which stores a run
+    /// of consecutive value references declared as consecutive elements of
+    /// one block ([`crate::RealSet::Element`]) with one call of its setter.
+    pub(crate) fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Outcome {
+        debug_assert_eq!(vrs.len(), values.len());
+        let (mut retune, bit) = (false, self.state.bit());
+        for (&vr, &x) in vrs.iter().zip(values) {
+            match self.access.get((vr as usize).wrapping_sub(1)) {
+                Some(a) if a.accepts_real(bit, x) => retune |= a.parameter,
+                _ => return Err(self.refusal(vr, Incoming::Real(x))),
+            }
+        }
+        let backup = self.backup_for(retune);
+        let mut k = 0;
+        while k < vrs.len() {
+            // Every entry was checked: a Real with a setter.
+            let Some(Access {
+                kind: Kind::Real { set: Some(set), .. },
+                ..
+            }) = self.access.get((vrs[k] as usize).wrapping_sub(1))
+            else {
+                k += 1;
+                continue;
+            };
+            match *set {
+                Set::Value(set) => {
+                    set(&mut self.model, values[k]);
+                    k += 1;
+                }
+                Set::Element { set, index, run } => {
+                    let n = covered(vrs, k, run);
+                    set(&mut self.model, index as usize, &values[k..k + n]);
+                    k += n;
+                }
+            }
+        }
+        self.applied(backup)
+    }
+
+    /// The model before a set that retunes a parameter at a communication
+    /// point (`retune`), to restore if the new values fail validation.
+    fn backup_for(&self, retune: bool) -> Option<M> {
+        (retune && self.state == State::StepComplete).then(|| self.model.clone())
+    }
+
+    /// After a set: the outputs are stale; a retuned model (`backup` is
+    /// its previous self) is validated, and restored if it fails.
+    fn applied(&mut self, backup: Option<M>) -> Outcome {
         self.dirty = true;
         if let Some(backup) = backup {
             if let Err(e) = self.model.validate() {
@@ -420,38 +462,6 @@ impl<M: Model> Instance<M> {
             }
             self.model.parameters_changed(self.time);
         }
-        Ok(OK)
-    }
-
-    /// fmi2SetReal: [`Instance::set`] for Real values. The checking pass
-    /// keeps each value's setter (for up to [`SET_BATCH`] values), so the
-    /// applying pass calls them without looking the variables up again; a
-    /// longer call, or one that retunes a parameter at a communication
-    /// point (the model is then backed up and revalidated), takes
-    /// [`Instance::set`].
-    pub(crate) fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Outcome {
-        debug_assert_eq!(vrs.len(), values.len());
-        if vrs.len() > SET_BATCH {
-            return self.set(vrs, |k| Incoming::Real(values[k]));
-        }
-        let mut setters: [Option<RealSetter<M>>; SET_BATCH] = [None; SET_BATCH];
-        let mut retune = false;
-        for ((slot, &vr), &x) in setters.iter_mut().zip(vrs).zip(values) {
-            let a = self.check_set(vr, Incoming::Real(x))?;
-            retune |= a.parameter;
-            if let Kind::Real { set, .. } = a.kind {
-                *slot = set;
-            }
-        }
-        if retune && self.state == State::StepComplete {
-            return self.set(vrs, |k| Incoming::Real(values[k]));
-        }
-        for (set, &x) in setters.iter().zip(values) {
-            if let Some(set) = set {
-                set(&mut self.model, x);
-            }
-        }
-        self.dirty = true;
         Ok(OK)
     }
 
@@ -469,16 +479,55 @@ impl<M: Model> Instance<M> {
         match out {
             Outgoing::Real(o) => {
                 debug_assert_eq!(o.len(), vrs.len());
-                for (slot, &vr) in o.iter_mut().zip(vrs) {
-                    let x = match entry(vr) {
-                        Some(Kind::Real { get, .. }) => get(&self.model),
-                        _ if vr == 0 => self.time,
+                let mut k = 0;
+                while k < vrs.len() {
+                    let vr = vrs[k];
+                    match entry(vr) {
+                        Some(Kind::Real {
+                            get: Get::Value(get),
+                            ..
+                        }) => {
+                            let x = get(&self.model);
+                            if !x.is_finite() {
+                                return Err(self.non_finite(vr, x));
+                            }
+                            o[k] = x;
+                            k += 1;
+                        }
+                        // A run of elements: one call of the slice's accessor,
+                        // its values copied while the request goes on with the
+                        // next value references.
+                        Some(Kind::Real {
+                            get: Get::Element { slice, index, run },
+                            ..
+                        }) => {
+                            let limit = (*run as usize).min(vrs.len() - k);
+                            let from = *index as usize;
+                            let Some(src) = slice(&self.model).get(from..from + limit) else {
+                                return Err(self.short_slice(vr));
+                            };
+                            let mut n = 0;
+                            for ((slot, &x), &next) in
+                                o[k..k + limit].iter_mut().zip(src).zip(&vrs[k..])
+                            {
+                                if next != vr.wrapping_add(n as u32) {
+                                    break;
+                                }
+                                if !x.is_finite() {
+                                    return Err(self.non_finite(next, x));
+                                }
+                                *slot = x;
+                                n += 1;
+                            }
+                            k += n;
+                        }
+                        _ if vr == 0 && self.time.is_finite() => {
+                            o[k] = self.time;
+                            k += 1;
+                        }
+                        _ if vr == 0 => return Err(self.non_finite(vr, self.time)),
                         _ => return Err(self.get_refusal(vr, "Real")),
-                    };
-                    if !x.is_finite() {
-                        return Err(self.non_finite(vr, x));
                     }
-                    *slot = x;
                 }
             }
             Outgoing::Integer(o) => {
@@ -532,6 +581,17 @@ impl<M: Model> Instance<M> {
                 v.value.type_name()
             ),
         }
+    }
+
+    /// The message for an element accessor whose slice is shorter than its
+    /// declaration (a model whose array changed length).
+    #[cold]
+    #[inline(never)]
+    fn short_slice(&self, vr: u32) -> String {
+        format!(
+            "{}: the model's array holds fewer elements than declared",
+            self.describe_vr(vr)
+        )
     }
 
     /// The message for a non-finite value about to be returned.
@@ -804,9 +864,11 @@ fn non_finite_real<M: Model>(model: &M) -> Option<String> {
         .iter()
         .enumerate()
         .find_map(|(i, v)| match &v.value {
-            Value::Real { get, .. } if !get(model).is_finite() => {
-                Some(format!("{} = {}", describe(v, i as u32 + 1), get(model)))
-            }
+            Value::Real { get, .. } if !get.read(model).is_finite() => Some(format!(
+                "{} = {}",
+                describe(v, i as u32 + 1),
+                get.read(model)
+            )),
             _ => None,
         })
 }
@@ -852,7 +914,7 @@ fn check_snapshot<M: Model>(s: &Snapshot<M>) -> Result<(), String> {
         let this = || describe(v, i as u32 + 1);
         match &v.value {
             Value::Real { get, min, max, .. } => {
-                let x = get(&s.model);
+                let x = get.read(&s.model);
                 if !x.is_finite() {
                     return Err(format!("it holds a non-finite number: {} = {x}", this()));
                 }
@@ -911,6 +973,10 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
         .or_else(|| payload.downcast_ref::<String>().cloned())
         .unwrap_or_else(|| "non-text panic payload".into())
 }
+
+#[cfg(test)]
+#[path = "instance/element_tests.rs"]
+mod element_tests;
 
 #[cfg(test)]
 mod tests {
@@ -990,14 +1056,14 @@ mod tests {
     /// fmi2SetReal's own path (`set_real`) does what the generic `set` does
     /// with the same values: the outcome, the message of a refusal, the
     /// parameters and input afterwards and the outputs' staleness; for
-    /// calls within and beyond [`SET_BATCH`], a refused value anywhere in
+    /// short and long calls, a refused value anywhere in
     /// the call (nothing applied), and parameters retuned at a
     /// communication point, valid and not (the old values kept).
     #[test]
     fn set_real_does_what_set_does() {
         // Value references of the spring: mass 1, stiffness 2, damping 3,
         // x0 4, force 5, x 6 (an output).
-        let many: Vec<u32> = vec![5; SET_BATCH + 8];
+        let many: Vec<u32> = vec![5; 40];
         let ramp: Vec<f64> = (0..many.len()).map(|k| k as f64).collect();
         let mut bad_late = ramp.clone();
         *bad_late.last_mut().expect("not empty") = 2e6;

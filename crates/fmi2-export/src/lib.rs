@@ -67,8 +67,8 @@ pub use doc::{
 pub use fmi_sys::fmi2;
 pub use functions::Fmi2Functions;
 pub use model::{
-    Causality, DefaultExperiment, Initial, Log, Model, ModelError, ModelInfo, UnitDefinition,
-    Value, Variability, Variable,
+    Causality, DefaultExperiment, Initial, Log, Model, ModelError, ModelInfo, RealGet, RealSet,
+    UnitDefinition, Value, Variability, Variable,
 };
 pub use snapshot::SnapshotError;
 pub use xml::model_description_xml;

@@ -67,9 +67,9 @@ pub enum Value<M> {
         /// Largest allowed value (inclusive); checked on set.
         max: Option<f64>,
         /// Reads the value.
-        get: fn(&M) -> f64,
+        get: RealGet<M>,
         /// Stores a checked value.
-        set: Option<fn(&mut M, f64)>,
+        set: Option<RealSet<M>>,
     },
     /// `<Integer>`: an `i32`.
     Integer {
@@ -96,6 +96,55 @@ pub enum Value<M> {
         /// Stores a value (the layer refuses NULL and non-UTF-8 input).
         set: Option<fn(&mut M, &str)>,
     },
+}
+
+/// How the layer reads a `<Real>`.
+///
+/// A model that keeps several variables in one array (a state vector, a
+/// force vector) declares them as elements of it: a get of consecutive
+/// value references that are consecutive elements of the same slice then
+/// calls the slice's accessor once and copies the run, instead of calling
+/// one getter per value.
+pub enum RealGet<M> {
+    /// The value a function computes from the model.
+    Value(fn(&M) -> f64),
+    /// Element `index` of the slice the function returns (its length must
+    /// not depend on the model's state: [`crate::check_declaration`] checks
+    /// `index` against the slice of `M::default()`).
+    Element(fn(&M) -> &[f64], usize),
+}
+
+/// How the layer stores a checked `<Real>`.
+pub enum RealSet<M> {
+    /// A function storing one value.
+    Value(fn(&mut M, f64)),
+    /// Element `index` of a block: the function stores `values` as
+    /// elements `first..first + values.len()` of the block (the layer
+    /// passes a run of consecutive value references declared as
+    /// consecutive elements of the same function in one call).
+    Element(fn(&mut M, usize, &[f64]), usize),
+}
+
+impl<M> RealGet<M> {
+    /// The value in `model`.
+    #[inline]
+    pub fn read(&self, model: &M) -> f64 {
+        match *self {
+            RealGet::Value(get) => get(model),
+            RealGet::Element(slice, index) => slice(model)[index],
+        }
+    }
+}
+
+impl<M> RealSet<M> {
+    /// Stores `x` into `model`.
+    #[inline]
+    pub fn write(&self, model: &mut M, x: f64) {
+        match *self {
+            RealSet::Value(set) => set(model, x),
+            RealSet::Element(set, index) => set(model, index, std::slice::from_ref(&x)),
+        }
+    }
 }
 
 impl<M> Value<M> {
@@ -127,8 +176,48 @@ impl<M> Value<M> {
             display_unit: None,
             min: None,
             max: None,
-            get,
-            set,
+            get: RealGet::Value(get),
+            set: match set {
+                Some(set) => Some(RealSet::Value(set)),
+                None => None,
+            },
+        }
+    }
+
+    /// A `<Real>` that is element `index` of an array of the model: `get`
+    /// returns the array as a slice, `set(model, first, values)` stores
+    /// `values` as its elements `first..` (see [`RealGet::Element`],
+    /// [`RealSet::Element`]). Declare the elements of one array with the
+    /// same two functions, at consecutive value references, e.g.
+    ///
+    /// ```
+    /// # use fmi2_export::{Value, Variable};
+    /// # struct Arm { q: [f64; 2] }
+    /// type Var = Variable<Arm>;
+    /// fn q(m: &Arm) -> &[f64] { &m.q }
+    /// fn set_q(m: &mut Arm, first: usize, v: &[f64]) {
+    ///     m.q[first..first + v.len()].copy_from_slice(v)
+    /// }
+    /// static VARIABLES: [Var; 2] = [
+    ///     Var::input("q1", "Joint 1", Value::real_element(q, Some(set_q), 0)),
+    ///     Var::input("q2", "Joint 2", Value::real_element(q, Some(set_q), 1)),
+    /// ];
+    /// ```
+    pub const fn real_element(
+        get: fn(&M) -> &[f64],
+        set: Option<fn(&mut M, usize, &[f64])>,
+        index: usize,
+    ) -> Self {
+        Value::Real {
+            unit: None,
+            display_unit: None,
+            min: None,
+            max: None,
+            get: RealGet::Element(get, index),
+            set: match set {
+                Some(set) => Some(RealSet::Element(set, index)),
+                None => None,
+            },
         }
     }
 

@@ -75,7 +75,7 @@ pub fn index_of(i: usize) -> usize {
 /// The start value of `v` as XML text (from `M::default()`).
 fn start<M>(v: &Variable<M>, model: &M) -> String {
     match &v.value {
-        Value::Real { get, .. } => real(get(model)),
+        Value::Real { get, .. } => real(get.read(model)),
         Value::Integer { get, .. } => get(model).to_string(),
         Value::Boolean { get, .. } => get(model).to_string(),
         Value::String { get, .. } => escape(get(model)),

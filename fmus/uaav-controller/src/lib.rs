@@ -315,6 +315,71 @@ const CONTROL_DEPS: [&str; 30] = concat(TRACKING_DEPS, APPLIED_INPUTS);
 /// The declaration's constructors, with the model type fixed.
 type Var = Variable<UaavController>;
 
+// The arrays whose elements are variables: one accessor per array, so that
+// a get or set of its elements in a row is one call
+// (`fmi2_export::Value::real_element`).
+
+/// τ (outputs tau.*).
+fn tau(m: &UaavController) -> &[f64] {
+    m.out.tau.as_slice()
+}
+/// d̂ (outputs disturbanceEstimate.*).
+fn estimate(m: &UaavController) -> &[f64] {
+    m.out.disturbance_estimate.as_slice()
+}
+/// x₁d (outputs reference.*).
+fn reference(m: &UaavController) -> &[f64] {
+    m.out.reference.as_slice()
+}
+/// e₁ (outputs error.*).
+fn error(m: &UaavController) -> &[f64] {
+    m.out.error.as_slice()
+}
+/// The measured state (inputs eta.*, nu.*).
+fn measured(m: &UaavController) -> &[f64] {
+    m.measured.as_slice()
+}
+/// Stores inputs eta.*, nu.* from element `first` on: the state is fresh.
+fn set_measured(m: &mut UaavController, first: usize, values: &[f64]) {
+    m.measured.as_mut_slice()[first..first + values.len()].copy_from_slice(values);
+    m.state_fresh = true;
+}
+/// The external x₁d (inputs referenceInput.x … .theta).
+fn external_x1d(m: &UaavController) -> &[f64] {
+    m.external.x1d.as_slice()
+}
+/// Stores inputs referenceInput.x … .theta from element `first` on.
+fn set_external_x1d(m: &mut UaavController, first: usize, values: &[f64]) {
+    m.external.x1d.as_mut_slice()[first..first + values.len()].copy_from_slice(values);
+}
+/// The external ẋ₁d (inputs referenceInput.dx … .dtheta).
+fn external_dx1d(m: &UaavController) -> &[f64] {
+    m.external.dx1d.as_slice()
+}
+/// Stores inputs referenceInput.dx … .dtheta from element `first` on.
+fn set_external_dx1d(m: &mut UaavController, first: usize, values: &[f64]) {
+    m.external.dx1d.as_mut_slice()[first..first + values.len()].copy_from_slice(values);
+}
+/// The external ẍ₁d (inputs referenceInput.ddx … .ddtheta).
+fn external_ddx1d(m: &UaavController) -> &[f64] {
+    m.external.ddx1d.as_slice()
+}
+/// Stores inputs referenceInput.ddx … .ddtheta from element `first` on.
+fn set_external_ddx1d(m: &mut UaavController, first: usize, values: &[f64]) {
+    m.external.ddx1d.as_mut_slice()[first..first + values.len()].copy_from_slice(values);
+}
+/// The τ the plant held (inputs appliedTau.*).
+fn applied(m: &UaavController) -> &[f64] {
+    m.applied.as_slice()
+}
+/// Stores inputs appliedTau.* from element `first` on, each marked as set.
+fn set_applied(m: &mut UaavController, first: usize, values: &[f64]) {
+    m.applied.as_mut_slice()[first..first + values.len()].copy_from_slice(values);
+    for i in first..first + values.len() {
+        m.applied_set |= 1 << i;
+    }
+}
+
 /// Builds [`VARIABLES`]: the interface of docs/design.md §5, the controller's own
 /// parameters (`$own`) and the nominal model's vehicle parameters
 /// ([`uaav::vehicle_parameters!`], prefixed `nominal.`); and from the same
@@ -332,58 +397,58 @@ macro_rules! declare_variables {
         /// Every variable of UaavController, in value-reference order (vr = index + 1).
         pub static VARIABLES: &[Variable<UaavController>] = &[
             // --- control outputs (direct feedthrough) ---------------------
-            Var::output("tau.X", "Control surge force, body x (eq 21, 28)", Value::real(|m| m.out.tau[0], None)).unit("N").initial(Calculated).depends_on(&CONTROL_DEPS),
-            Var::output("tau.Y", "Control sway force, body y", Value::real(|m| m.out.tau[1], None)).unit("N").initial(Calculated).depends_on(&CONTROL_DEPS),
-            Var::output("tau.Z", "Control heave force, body z", Value::real(|m| m.out.tau[2], None)).unit("N").initial(Calculated).depends_on(&CONTROL_DEPS),
-            Var::output("tau.K", "Control roll moment (roll/yaw PD regulator)", Value::real(|m| m.out.tau[3], None)).unit("N.m").initial(Calculated).depends_on(&STATE_INPUTS),
-            Var::output("tau.M", "Control pitch moment", Value::real(|m| m.out.tau[4], None)).unit("N.m").initial(Calculated).depends_on(&CONTROL_DEPS),
-            Var::output("tau.N", "Control yaw moment (roll/yaw PD regulator)", Value::real(|m| m.out.tau[5], None)).unit("N.m").initial(Calculated).depends_on(&STATE_INPUTS),
-            Var::output("disturbanceEstimate.X", "Observer estimate of the surge disturbance force", Value::real(|m| m.out.disturbance_estimate[0], None)).unit("N").initial(Calculated).depends_on(&ESTIMATE_DEPS),
-            Var::output("disturbanceEstimate.Y", "Observer estimate of the sway disturbance force", Value::real(|m| m.out.disturbance_estimate[1], None)).unit("N").initial(Calculated).depends_on(&ESTIMATE_DEPS),
-            Var::output("disturbanceEstimate.Z", "Observer estimate of the heave disturbance force", Value::real(|m| m.out.disturbance_estimate[2], None)).unit("N").initial(Calculated).depends_on(&ESTIMATE_DEPS),
-            Var::output("disturbanceEstimate.M", "Observer estimate of the pitch disturbance moment", Value::real(|m| m.out.disturbance_estimate[3], None)).unit("N.m").initial(Calculated).depends_on(&ESTIMATE_DEPS),
-            Var::output("reference.x", "Desired north position x_d", Value::real(|m| m.out.reference[0], None)).unit("m").initial(Calculated).depends_on(&REFERENCE_INPUTS),
-            Var::output("reference.y", "Desired east position y_d", Value::real(|m| m.out.reference[1], None)).unit("m").initial(Calculated).depends_on(&REFERENCE_INPUTS),
-            Var::output("reference.z", "Desired down position z_d = -h_d (NED)", Value::real(|m| m.out.reference[2], None)).unit("m").initial(Calculated).depends_on(&REFERENCE_INPUTS),
-            Var::output("reference.theta", "Desired pitch angle theta_d", Value::real(|m| m.out.reference[3], None)).unit("rad").initial(Calculated).depends_on(&REFERENCE_INPUTS),
-            Var::output("error.x", "Tracking error e1 = x - x_d (eq 15)", Value::real(|m| m.out.error[0], None)).unit("m").initial(Calculated).depends_on(&TRACKING_DEPS),
-            Var::output("error.y", "Tracking error y - y_d", Value::real(|m| m.out.error[1], None)).unit("m").initial(Calculated).depends_on(&TRACKING_DEPS),
-            Var::output("error.z", "Tracking error z - z_d (NED)", Value::real(|m| m.out.error[2], None)).unit("m").initial(Calculated).depends_on(&TRACKING_DEPS),
-            Var::output("error.theta", "Tracking error theta - theta_d", Value::real(|m| m.out.error[3], None)).unit("rad").initial(Calculated).depends_on(&TRACKING_DEPS),
+            Var::output("tau.X", "Control surge force, body x (eq 21, 28)", Value::real_element(tau, None, 0)).unit("N").initial(Calculated).depends_on(&CONTROL_DEPS),
+            Var::output("tau.Y", "Control sway force, body y", Value::real_element(tau, None, 1)).unit("N").initial(Calculated).depends_on(&CONTROL_DEPS),
+            Var::output("tau.Z", "Control heave force, body z", Value::real_element(tau, None, 2)).unit("N").initial(Calculated).depends_on(&CONTROL_DEPS),
+            Var::output("tau.K", "Control roll moment (roll/yaw PD regulator)", Value::real_element(tau, None, 3)).unit("N.m").initial(Calculated).depends_on(&STATE_INPUTS),
+            Var::output("tau.M", "Control pitch moment", Value::real_element(tau, None, 4)).unit("N.m").initial(Calculated).depends_on(&CONTROL_DEPS),
+            Var::output("tau.N", "Control yaw moment (roll/yaw PD regulator)", Value::real_element(tau, None, 5)).unit("N.m").initial(Calculated).depends_on(&STATE_INPUTS),
+            Var::output("disturbanceEstimate.X", "Observer estimate of the surge disturbance force", Value::real_element(estimate, None, 0)).unit("N").initial(Calculated).depends_on(&ESTIMATE_DEPS),
+            Var::output("disturbanceEstimate.Y", "Observer estimate of the sway disturbance force", Value::real_element(estimate, None, 1)).unit("N").initial(Calculated).depends_on(&ESTIMATE_DEPS),
+            Var::output("disturbanceEstimate.Z", "Observer estimate of the heave disturbance force", Value::real_element(estimate, None, 2)).unit("N").initial(Calculated).depends_on(&ESTIMATE_DEPS),
+            Var::output("disturbanceEstimate.M", "Observer estimate of the pitch disturbance moment", Value::real_element(estimate, None, 3)).unit("N.m").initial(Calculated).depends_on(&ESTIMATE_DEPS),
+            Var::output("reference.x", "Desired north position x_d", Value::real_element(reference, None, 0)).unit("m").initial(Calculated).depends_on(&REFERENCE_INPUTS),
+            Var::output("reference.y", "Desired east position y_d", Value::real_element(reference, None, 1)).unit("m").initial(Calculated).depends_on(&REFERENCE_INPUTS),
+            Var::output("reference.z", "Desired down position z_d = -h_d (NED)", Value::real_element(reference, None, 2)).unit("m").initial(Calculated).depends_on(&REFERENCE_INPUTS),
+            Var::output("reference.theta", "Desired pitch angle theta_d", Value::real_element(reference, None, 3)).unit("rad").initial(Calculated).depends_on(&REFERENCE_INPUTS),
+            Var::output("error.x", "Tracking error e1 = x - x_d (eq 15)", Value::real_element(error, None, 0)).unit("m").initial(Calculated).depends_on(&TRACKING_DEPS),
+            Var::output("error.y", "Tracking error y - y_d", Value::real_element(error, None, 1)).unit("m").initial(Calculated).depends_on(&TRACKING_DEPS),
+            Var::output("error.z", "Tracking error z - z_d (NED)", Value::real_element(error, None, 2)).unit("m").initial(Calculated).depends_on(&TRACKING_DEPS),
+            Var::output("error.theta", "Tracking error theta - theta_d", Value::real_element(error, None, 3)).unit("rad").initial(Calculated).depends_on(&TRACKING_DEPS),
             Var::output("lyapunov", "V2 = (e1'e1 + e2'e2)/2 (eq 19)", Value::real(|m| m.out.lyapunov, None)).unit("1").initial(Calculated).depends_on(&TRACKING_DEPS),
             // --- measured state (docs/design.md §5) ----------------------------------
-            Var::input("eta.x", "Measured north position (NED)", Value::real(|m| m.measured[0], Some(|m, v| { m.measured[0] = v; m.state_fresh = true; }))).unit("m"),
-            Var::input("eta.y", "Measured east position", Value::real(|m| m.measured[1], Some(|m, v| { m.measured[1] = v; m.state_fresh = true; }))).unit("m"),
-            Var::input("eta.z", "Measured down position (z > 0 under water)", Value::real(|m| m.measured[2], Some(|m, v| { m.measured[2] = v; m.state_fresh = true; }))).unit("m"),
-            Var::input("eta.phi", "Measured roll angle (eq 2)", Value::real(|m| m.measured[3], Some(|m, v| { m.measured[3] = v; m.state_fresh = true; }))).unit("rad"),
-            Var::input("eta.theta", "Measured pitch angle", Value::real(|m| m.measured[4], Some(|m, v| { m.measured[4] = v; m.state_fresh = true; }))).unit("rad"),
-            Var::input("eta.psi", "Measured yaw angle", Value::real(|m| m.measured[5], Some(|m, v| { m.measured[5] = v; m.state_fresh = true; }))).unit("rad"),
-            Var::input("nu.u", "Measured surge velocity", Value::real(|m| m.measured[6], Some(|m, v| { m.measured[6] = v; m.state_fresh = true; }))).unit("m/s"),
-            Var::input("nu.v", "Measured sway velocity", Value::real(|m| m.measured[7], Some(|m, v| { m.measured[7] = v; m.state_fresh = true; }))).unit("m/s"),
-            Var::input("nu.w", "Measured heave velocity", Value::real(|m| m.measured[8], Some(|m, v| { m.measured[8] = v; m.state_fresh = true; }))).unit("m/s"),
-            Var::input("nu.p", "Measured roll rate", Value::real(|m| m.measured[9], Some(|m, v| { m.measured[9] = v; m.state_fresh = true; }))).unit("rad/s"),
-            Var::input("nu.q", "Measured pitch rate", Value::real(|m| m.measured[10], Some(|m, v| { m.measured[10] = v; m.state_fresh = true; }))).unit("rad/s"),
-            Var::input("nu.r", "Measured yaw rate", Value::real(|m| m.measured[11], Some(|m, v| { m.measured[11] = v; m.state_fresh = true; }))).unit("rad/s"),
+            Var::input("eta.x", "Measured north position (NED)", Value::real_element(measured, Some(set_measured), 0)).unit("m"),
+            Var::input("eta.y", "Measured east position", Value::real_element(measured, Some(set_measured), 1)).unit("m"),
+            Var::input("eta.z", "Measured down position (z > 0 under water)", Value::real_element(measured, Some(set_measured), 2)).unit("m"),
+            Var::input("eta.phi", "Measured roll angle (eq 2)", Value::real_element(measured, Some(set_measured), 3)).unit("rad"),
+            Var::input("eta.theta", "Measured pitch angle", Value::real_element(measured, Some(set_measured), 4)).unit("rad"),
+            Var::input("eta.psi", "Measured yaw angle", Value::real_element(measured, Some(set_measured), 5)).unit("rad"),
+            Var::input("nu.u", "Measured surge velocity", Value::real_element(measured, Some(set_measured), 6)).unit("m/s"),
+            Var::input("nu.v", "Measured sway velocity", Value::real_element(measured, Some(set_measured), 7)).unit("m/s"),
+            Var::input("nu.w", "Measured heave velocity", Value::real_element(measured, Some(set_measured), 8)).unit("m/s"),
+            Var::input("nu.p", "Measured roll rate", Value::real_element(measured, Some(set_measured), 9)).unit("rad/s"),
+            Var::input("nu.q", "Measured pitch rate", Value::real_element(measured, Some(set_measured), 10)).unit("rad/s"),
+            Var::input("nu.r", "Measured yaw rate", Value::real_element(measured, Some(set_measured), 11)).unit("rad/s"),
             // --- external reference (reference.mode = 1) ------------------
-            Var::input("referenceInput.x", "External x_d", Value::real(|m| m.external.x1d[0], Some(|m, v| m.external.x1d[0] = v))).unit("m"),
-            Var::input("referenceInput.y", "External y_d", Value::real(|m| m.external.x1d[1], Some(|m, v| m.external.x1d[1] = v))).unit("m"),
-            Var::input("referenceInput.z", "External z_d (NED)", Value::real(|m| m.external.x1d[2], Some(|m, v| m.external.x1d[2] = v))).unit("m"),
-            Var::input("referenceInput.theta", "External theta_d", Value::real(|m| m.external.x1d[3], Some(|m, v| m.external.x1d[3] = v))).unit("rad"),
-            Var::input("referenceInput.dx", "External dx_d/dt", Value::real(|m| m.external.dx1d[0], Some(|m, v| m.external.dx1d[0] = v))).unit("m/s"),
-            Var::input("referenceInput.dy", "External dy_d/dt", Value::real(|m| m.external.dx1d[1], Some(|m, v| m.external.dx1d[1] = v))).unit("m/s"),
-            Var::input("referenceInput.dz", "External dz_d/dt", Value::real(|m| m.external.dx1d[2], Some(|m, v| m.external.dx1d[2] = v))).unit("m/s"),
-            Var::input("referenceInput.dtheta", "External dtheta_d/dt", Value::real(|m| m.external.dx1d[3], Some(|m, v| m.external.dx1d[3] = v))).unit("rad/s"),
-            Var::input("referenceInput.ddx", "External d2x_d/dt2", Value::real(|m| m.external.ddx1d[0], Some(|m, v| m.external.ddx1d[0] = v))).unit("m/s2"),
-            Var::input("referenceInput.ddy", "External d2y_d/dt2", Value::real(|m| m.external.ddx1d[1], Some(|m, v| m.external.ddx1d[1] = v))).unit("m/s2"),
-            Var::input("referenceInput.ddz", "External d2z_d/dt2", Value::real(|m| m.external.ddx1d[2], Some(|m, v| m.external.ddx1d[2] = v))).unit("m/s2"),
-            Var::input("referenceInput.ddtheta", "External d2theta_d/dt2", Value::real(|m| m.external.ddx1d[3], Some(|m, v| m.external.ddx1d[3] = v))).unit("rad/s2"),
+            Var::input("referenceInput.x", "External x_d", Value::real_element(external_x1d, Some(set_external_x1d), 0)).unit("m"),
+            Var::input("referenceInput.y", "External y_d", Value::real_element(external_x1d, Some(set_external_x1d), 1)).unit("m"),
+            Var::input("referenceInput.z", "External z_d (NED)", Value::real_element(external_x1d, Some(set_external_x1d), 2)).unit("m"),
+            Var::input("referenceInput.theta", "External theta_d", Value::real_element(external_x1d, Some(set_external_x1d), 3)).unit("rad"),
+            Var::input("referenceInput.dx", "External dx_d/dt", Value::real_element(external_dx1d, Some(set_external_dx1d), 0)).unit("m/s"),
+            Var::input("referenceInput.dy", "External dy_d/dt", Value::real_element(external_dx1d, Some(set_external_dx1d), 1)).unit("m/s"),
+            Var::input("referenceInput.dz", "External dz_d/dt", Value::real_element(external_dx1d, Some(set_external_dx1d), 2)).unit("m/s"),
+            Var::input("referenceInput.dtheta", "External dtheta_d/dt", Value::real_element(external_dx1d, Some(set_external_dx1d), 3)).unit("rad/s"),
+            Var::input("referenceInput.ddx", "External d2x_d/dt2", Value::real_element(external_ddx1d, Some(set_external_ddx1d), 0)).unit("m/s2"),
+            Var::input("referenceInput.ddy", "External d2y_d/dt2", Value::real_element(external_ddx1d, Some(set_external_ddx1d), 1)).unit("m/s2"),
+            Var::input("referenceInput.ddz", "External d2z_d/dt2", Value::real_element(external_ddx1d, Some(set_external_ddx1d), 2)).unit("m/s2"),
+            Var::input("referenceInput.ddtheta", "External d2theta_d/dt2", Value::real_element(external_ddx1d, Some(set_external_ddx1d), 3)).unit("rad/s2"),
             // --- the tau the plant held over the last step ----------------
-            Var::input("appliedTau.X", "Surge force the plant held over the step that ended here (plant output appliedTau.X); unset: this controller's own last tau.X (Gauss-Seidel)", Value::real(|m| m.applied[0], Some(|m, v| { m.applied[0] = v; m.applied_set |= 1 << 0; }))).unit("N"),
-            Var::input("appliedTau.Y", "Sway force the plant held over the last step", Value::real(|m| m.applied[1], Some(|m, v| { m.applied[1] = v; m.applied_set |= 1 << 1; }))).unit("N"),
-            Var::input("appliedTau.Z", "Heave force the plant held over the last step", Value::real(|m| m.applied[2], Some(|m, v| { m.applied[2] = v; m.applied_set |= 1 << 2; }))).unit("N"),
-            Var::input("appliedTau.K", "Roll moment the plant held over the last step (not used by the observer)", Value::real(|m| m.applied[3], Some(|m, v| { m.applied[3] = v; m.applied_set |= 1 << 3; }))).unit("N.m"),
-            Var::input("appliedTau.M", "Pitch moment the plant held over the last step", Value::real(|m| m.applied[4], Some(|m, v| { m.applied[4] = v; m.applied_set |= 1 << 4; }))).unit("N.m"),
-            Var::input("appliedTau.N", "Yaw moment the plant held over the last step (not used by the observer)", Value::real(|m| m.applied[5], Some(|m, v| { m.applied[5] = v; m.applied_set |= 1 << 5; }))).unit("N.m"),
+            Var::input("appliedTau.X", "Surge force the plant held over the step that ended here (plant output appliedTau.X); unset: this controller's own last tau.X (Gauss-Seidel)", Value::real_element(applied, Some(set_applied), 0)).unit("N"),
+            Var::input("appliedTau.Y", "Sway force the plant held over the last step", Value::real_element(applied, Some(set_applied), 1)).unit("N"),
+            Var::input("appliedTau.Z", "Heave force the plant held over the last step", Value::real_element(applied, Some(set_applied), 2)).unit("N"),
+            Var::input("appliedTau.K", "Roll moment the plant held over the last step (not used by the observer)", Value::real_element(applied, Some(set_applied), 3)).unit("N.m"),
+            Var::input("appliedTau.M", "Pitch moment the plant held over the last step", Value::real_element(applied, Some(set_applied), 4)).unit("N.m"),
+            Var::input("appliedTau.N", "Yaw moment the plant held over the last step (not used by the observer)", Value::real_element(applied, Some(set_applied), 5)).unit("N.m"),
             // --- enumerations (the layer has checked a code against min/max
             // before the setter sees it) ------------------------------------
             Var::parameter("observer.order", "Disturbance observer: 0 off, 1 the paper's first-order NDO (eq 23-27), 2 second-order (d, d-dot) observer", Value::integer(|m| m.params.observer.order.code(), Some(|m, v| if let Some(c) = ObserverOrder::from_code(v) { m.params.observer.order = c; }))).integer_bounds(Some(0), Some(2)),

@@ -271,6 +271,31 @@ pub fn documentation_html() -> String {
 /// The declaration's constructors, with the model type fixed.
 type Var = Variable<UaavPlant>;
 
+// The arrays whose elements are variables: one accessor per array, so that
+// a get or set of its elements in a row is one call
+// (`fmi2_export::Value::real_element`).
+
+/// The state x = [η; ν] (outputs eta.*, nu.*).
+fn state(m: &UaavPlant) -> &[f64] {
+    m.x.as_slice()
+}
+/// The applied disturbance (outputs disturbance.*).
+fn disturbance(m: &UaavPlant) -> &[f64] {
+    m.disturbance.as_slice()
+}
+/// The τ held over the last step (outputs appliedTau.*).
+fn applied(m: &UaavPlant) -> &[f64] {
+    m.applied.as_slice()
+}
+/// The control input τ (inputs tau.*).
+fn tau(m: &UaavPlant) -> &[f64] {
+    m.tau.as_slice()
+}
+/// Stores inputs tau.* from element `first` on.
+fn set_tau(m: &mut UaavPlant, first: usize, values: &[f64]) {
+    m.tau.as_mut_slice()[first..first + values.len()].copy_from_slice(values);
+}
+
 /// Builds [`VARIABLES`]: the interface of docs/design.md §5, then the shared vehicle
 /// parameters ([`uaav::vehicle_parameters!`]) and the plant's own (`$own`);
 /// and from the same entries [`FIELD_NAMES`].
@@ -286,42 +311,42 @@ macro_rules! declare_variables {
         /// Every variable of UaavPlant, in value-reference order (vr = index + 1).
         pub static VARIABLES: &[Variable<UaavPlant>] = &[
         // --- interface of docs/design.md §5: outputs -------------------------------------
-        Var::output("eta.x", "North position of the body origin (NED)", Value::real(|m| m.x[0], None)).unit("m").initial(Calculated),
-        Var::output("eta.y", "East position of the body origin (NED)", Value::real(|m| m.x[1], None)).unit("m").initial(Calculated),
-        Var::output("eta.z", "Down position of the body origin (NED, z > 0 is under water)", Value::real(|m| m.x[2], None)).unit("m").initial(Calculated),
-        Var::output("eta.phi", "Roll angle (rotation order of eq 2: R = Rz(psi) Rx(phi) Ry(theta))", Value::real(|m| m.x[3], None)).unit("rad").initial(Calculated),
-        Var::output("eta.theta", "Pitch angle, positive nose up (eq 2)", Value::real(|m| m.x[4], None)).unit("rad").initial(Calculated),
-        Var::output("eta.psi", "Yaw angle (eq 2)", Value::real(|m| m.x[5], None)).unit("rad").initial(Calculated),
-        Var::output("nu.u", "Surge velocity, body x", Value::real(|m| m.x[6], None)).unit("m/s").initial(Calculated),
-        Var::output("nu.v", "Sway velocity, body y", Value::real(|m| m.x[7], None)).unit("m/s").initial(Calculated),
-        Var::output("nu.w", "Heave velocity, body z", Value::real(|m| m.x[8], None)).unit("m/s").initial(Calculated),
-        Var::output("nu.p", "Roll rate", Value::real(|m| m.x[9], None)).unit("rad/s").initial(Calculated),
-        Var::output("nu.q", "Pitch rate", Value::real(|m| m.x[10], None)).unit("rad/s").initial(Calculated),
-        Var::output("nu.r", "Yaw rate", Value::real(|m| m.x[11], None)).unit("rad/s").initial(Calculated),
+        Var::output("eta.x", "North position of the body origin (NED)", Value::real_element(state, None, 0)).unit("m").initial(Calculated),
+        Var::output("eta.y", "East position of the body origin (NED)", Value::real_element(state, None, 1)).unit("m").initial(Calculated),
+        Var::output("eta.z", "Down position of the body origin (NED, z > 0 is under water)", Value::real_element(state, None, 2)).unit("m").initial(Calculated),
+        Var::output("eta.phi", "Roll angle (rotation order of eq 2: R = Rz(psi) Rx(phi) Ry(theta))", Value::real_element(state, None, 3)).unit("rad").initial(Calculated),
+        Var::output("eta.theta", "Pitch angle, positive nose up (eq 2)", Value::real_element(state, None, 4)).unit("rad").initial(Calculated),
+        Var::output("eta.psi", "Yaw angle (eq 2)", Value::real_element(state, None, 5)).unit("rad").initial(Calculated),
+        Var::output("nu.u", "Surge velocity, body x", Value::real_element(state, None, 6)).unit("m/s").initial(Calculated),
+        Var::output("nu.v", "Sway velocity, body y", Value::real_element(state, None, 7)).unit("m/s").initial(Calculated),
+        Var::output("nu.w", "Heave velocity, body z", Value::real_element(state, None, 8)).unit("m/s").initial(Calculated),
+        Var::output("nu.p", "Roll rate", Value::real_element(state, None, 9)).unit("rad/s").initial(Calculated),
+        Var::output("nu.q", "Pitch rate", Value::real_element(state, None, 10)).unit("rad/s").initial(Calculated),
+        Var::output("nu.r", "Yaw rate", Value::real_element(state, None, 11)).unit("rad/s").initial(Calculated),
         Var::output("height", "Height of the body origin above the calm surface, -eta.z (the paper's z)", Value::real(|m| -m.x[2], None)).unit("m").initial(Calculated),
         Var::output("immersion", "Immersion ratio lambda: submerged volume / total volume (hull and wings)", Value::real(|m| m.immersion, None)).unit("1").initial(Calculated),
         Var::output("phase", "Medium phase (paper 5.1): 1 fully submerged, 2 crossing the surface, 3 fully in air", Value::integer(|m| m.phase, None))
             .integer_bounds(Some(Phase::Submerged as i32), Some(Phase::Air as i32)).initial(Calculated),
-        Var::output("disturbance.X", "Applied disturbance, surge force: synthetic (eq 30) + wind (eq 6) + wave load (Froude-Krylov, eq 10, over the wetted surface closed at the waterline)", Value::real(|m| m.disturbance[0], None)).unit("N").initial(Calculated),
-        Var::output("disturbance.Y", "Applied disturbance, sway force", Value::real(|m| m.disturbance[1], None)).unit("N").initial(Calculated),
-        Var::output("disturbance.Z", "Applied disturbance, heave force", Value::real(|m| m.disturbance[2], None)).unit("N").initial(Calculated),
-        Var::output("disturbance.K", "Applied disturbance, roll moment about the body origin", Value::real(|m| m.disturbance[3], None)).unit("N.m").initial(Calculated),
-        Var::output("disturbance.M", "Applied disturbance, pitch moment about the body origin (eq 11 for waves)", Value::real(|m| m.disturbance[4], None)).unit("N.m").initial(Calculated),
-        Var::output("disturbance.N", "Applied disturbance, yaw moment about the body origin", Value::real(|m| m.disturbance[5], None)).unit("N.m").initial(Calculated),
+        Var::output("disturbance.X", "Applied disturbance, surge force: synthetic (eq 30) + wind (eq 6) + wave load (Froude-Krylov, eq 10, over the wetted surface closed at the waterline)", Value::real_element(disturbance, None, 0)).unit("N").initial(Calculated),
+        Var::output("disturbance.Y", "Applied disturbance, sway force", Value::real_element(disturbance, None, 1)).unit("N").initial(Calculated),
+        Var::output("disturbance.Z", "Applied disturbance, heave force", Value::real_element(disturbance, None, 2)).unit("N").initial(Calculated),
+        Var::output("disturbance.K", "Applied disturbance, roll moment about the body origin", Value::real_element(disturbance, None, 3)).unit("N.m").initial(Calculated),
+        Var::output("disturbance.M", "Applied disturbance, pitch moment about the body origin (eq 11 for waves)", Value::real_element(disturbance, None, 4)).unit("N.m").initial(Calculated),
+        Var::output("disturbance.N", "Applied disturbance, yaw moment about the body origin", Value::real_element(disturbance, None, 5)).unit("N.m").initial(Calculated),
         Var::output("waveElevation", "Free-surface elevation at the body origin, positive up (eq 8)", Value::real(|m| m.wave_elevation, None)).unit("m").initial(Calculated),
-        Var::output("appliedTau.X", "Control surge force the plant held over the step that ended here (start value before the first step)", Value::real(|m| m.applied[0], None)).unit("N").initial(Exact),
-        Var::output("appliedTau.Y", "Control sway force held over the last step", Value::real(|m| m.applied[1], None)).unit("N").initial(Exact),
-        Var::output("appliedTau.Z", "Control heave force held over the last step", Value::real(|m| m.applied[2], None)).unit("N").initial(Exact),
-        Var::output("appliedTau.K", "Control roll moment held over the last step", Value::real(|m| m.applied[3], None)).unit("N.m").initial(Exact),
-        Var::output("appliedTau.M", "Control pitch moment held over the last step", Value::real(|m| m.applied[4], None)).unit("N.m").initial(Exact),
-        Var::output("appliedTau.N", "Control yaw moment held over the last step", Value::real(|m| m.applied[5], None)).unit("N.m").initial(Exact),
+        Var::output("appliedTau.X", "Control surge force the plant held over the step that ended here (start value before the first step)", Value::real_element(applied, None, 0)).unit("N").initial(Exact),
+        Var::output("appliedTau.Y", "Control sway force held over the last step", Value::real_element(applied, None, 1)).unit("N").initial(Exact),
+        Var::output("appliedTau.Z", "Control heave force held over the last step", Value::real_element(applied, None, 2)).unit("N").initial(Exact),
+        Var::output("appliedTau.K", "Control roll moment held over the last step", Value::real_element(applied, None, 3)).unit("N.m").initial(Exact),
+        Var::output("appliedTau.M", "Control pitch moment held over the last step", Value::real_element(applied, None, 4)).unit("N.m").initial(Exact),
+        Var::output("appliedTau.N", "Control yaw moment held over the last step", Value::real_element(applied, None, 5)).unit("N.m").initial(Exact),
         // --- interface of docs/design.md §5: inputs --------------------------------------
-        Var::input("tau.X", "Control surge force, body x", Value::real(|m| m.tau[0], Some(|m, v| m.tau[0] = v))).unit("N"),
-        Var::input("tau.Y", "Control sway force, body y", Value::real(|m| m.tau[1], Some(|m, v| m.tau[1] = v))).unit("N"),
-        Var::input("tau.Z", "Control heave force, body z", Value::real(|m| m.tau[2], Some(|m, v| m.tau[2] = v))).unit("N"),
-        Var::input("tau.K", "Control roll moment", Value::real(|m| m.tau[3], Some(|m, v| m.tau[3] = v))).unit("N.m"),
-        Var::input("tau.M", "Control pitch moment", Value::real(|m| m.tau[4], Some(|m, v| m.tau[4] = v))).unit("N.m"),
-        Var::input("tau.N", "Control yaw moment", Value::real(|m| m.tau[5], Some(|m, v| m.tau[5] = v))).unit("N.m"),
+        Var::input("tau.X", "Control surge force, body x", Value::real_element(tau, Some(set_tau), 0)).unit("N"),
+        Var::input("tau.Y", "Control sway force, body y", Value::real_element(tau, Some(set_tau), 1)).unit("N"),
+        Var::input("tau.Z", "Control heave force, body z", Value::real_element(tau, Some(set_tau), 2)).unit("N"),
+        Var::input("tau.K", "Control roll moment", Value::real_element(tau, Some(set_tau), 3)).unit("N.m"),
+        Var::input("tau.M", "Control pitch moment", Value::real_element(tau, Some(set_tau), 4)).unit("N.m"),
+        Var::input("tau.N", "Control yaw moment", Value::real_element(tau, Some(set_tau), 5)).unit("N.m"),
             $(uaav::parameter_variable!(UaavPlant, [params], "", $shared),)*
             $(uaav::parameter_variable!(UaavPlant, [params], "", $own),)*
         ];
