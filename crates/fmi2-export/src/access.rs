@@ -208,19 +208,13 @@ impl<M: 'static> Access<M> {
     /// limits, a String not NULL and UTF-8.
     #[inline(always)]
     pub fn accepts(&self, state: State, value: Incoming<'_>) -> bool {
+        if let Incoming::Real(x) = value {
+            return self.accepts_real(state.bit(), x);
+        }
         if self.settable & state.bit() == 0 {
             return false;
         }
         match (&self.kind, value) {
-            (
-                Kind::Real {
-                    set: Some(_),
-                    min,
-                    max,
-                    ..
-                },
-                Incoming::Real(x),
-            ) => x.is_finite() && x >= *min && x <= *max,
             (
                 Kind::Integer {
                     set: Some(_),

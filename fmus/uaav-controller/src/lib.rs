@@ -375,9 +375,8 @@ fn applied(m: &UaavController) -> &[f64] {
 /// Stores inputs appliedTau.* from element `first` on, each marked as set.
 fn set_applied(m: &mut UaavController, first: usize, values: &[f64]) {
     m.applied.as_mut_slice()[first..first + values.len()].copy_from_slice(values);
-    for i in first..first + values.len() {
-        m.applied_set |= 1 << i;
-    }
+    // One bit per element set: bits first..first + n (at most 6).
+    m.applied_set |= (((1u16 << values.len()) - 1) << first) as u8;
 }
 
 /// Builds [`VARIABLES`]: the interface of docs/design.md §5, the controller's own
