@@ -15,6 +15,7 @@
 use std::ffi::CStr;
 
 use crate::model::{Causality, Initial, Model, RealGet, RealSet, Value, Variability, Variable};
+use crate::plan::Segment;
 use crate::state::{Mask, State, ALL_STATES};
 
 /// One variable as the step path sees it.
@@ -77,7 +78,10 @@ pub(crate) enum Set<M: 'static> {
     /// One call of a setter.
     Value(fn(&mut M, f64)),
     /// Element `index` of a block `set` stores into; the value references
-    /// `vr..vr + run` are its elements `index..index + run`.
+    /// `vr..vr + run` are its elements `index..index + run`, and each of
+    /// them is set under the same rules as this one (the same states,
+    /// limits and causality), so that a set checks a run's values against
+    /// one entry.
     Element {
         set: fn(&mut M, usize, &[f64]),
         index: u32,
@@ -88,7 +92,6 @@ pub(crate) enum Set<M: 'static> {
 /// How many of `vrs[k..]` a run of `run` entries starting at `vrs[k]`
 /// covers: the value references `vrs[k]`, `vrs[k] + 1`, … in a row, at
 /// most `run` (at least 1).
-#[inline(always)]
 pub(crate) fn covered(vrs: &[u32], k: usize, run: u16) -> usize {
     let first = vrs[k];
     let limit = (run as usize).min(vrs.len() - k);
@@ -99,54 +102,240 @@ pub(crate) fn covered(vrs: &[u32], k: usize, run: u16) -> usize {
     n
 }
 
+/// Whether every value of `xs` is finite and within min..=max: one
+/// pass without a branch per value (vectorised), for the values of a run.
+#[inline(always)]
+pub(crate) fn all_within(xs: &[f64], min: f64, max: f64) -> bool {
+    xs.iter().fold(true, |all, &x| {
+        all & (x.abs() < f64::INFINITY) & (x >= min) & (x <= max)
+    })
+}
+
+/// The table's entry of `vr` (entry `vr − 1`; none for `time` and for an
+/// unknown value reference).
+#[inline(always)]
+pub(crate) fn entry<M>(table: &[Access<M>], vr: u32) -> Option<&Access<M>> {
+    table.get((vr as usize).wrapping_sub(1))
+}
+
+/// The length of the segment of a list of Reals to set that starts at
+/// `vrs[k]` (a [`crate::plan`] cut): the part of a run of a block setter
+/// that the list takes in a row, else 1.
+pub(crate) fn set_run<M>(table: &[Access<M>], vrs: &[u32], k: usize) -> usize {
+    match entry(table, vrs[k]) {
+        Some(Access {
+            kind:
+                Kind::Real {
+                    set: Some(Set::Element { run, .. }),
+                    ..
+                },
+            ..
+        }) => covered(vrs, k, *run),
+        _ => 1,
+    }
+}
+
+/// As [`set_run`], for a list of Reals to get (runs of one slice accessor).
+pub(crate) fn get_run<M>(table: &[Access<M>], vrs: &[u32], k: usize) -> usize {
+    match entry(table, vrs[k]) {
+        Some(Access {
+            kind:
+                Kind::Real {
+                    get: Get::Element { run, .. },
+                    ..
+                },
+            ..
+        }) => covered(vrs, k, *run),
+        _ => 1,
+    }
+}
+
+/// The check of fmi2SetReal: every value of `vrs` (cut into `segments` by
+/// [`set_run`]) accepted in the state of bit `state` — a run against its
+/// first entry, whose rules its entries share, in one pass over its
+/// values. `Ok(retune)`: whether a parameter is among them; `Err(k)`: the
+/// value at position `k` is the first refused.
+#[inline(always)]
+pub(crate) fn check_reals<M>(
+    table: &[Access<M>],
+    state: Mask,
+    vrs: &[u32],
+    values: &[f64],
+    segments: &[Segment],
+) -> Result<bool, usize> {
+    let mut retune = false;
+    for &segment in segments {
+        let k = segment.at as usize;
+        match entry(table, vrs[k]) {
+            Some(
+                a @ Access {
+                    kind: Kind::Real { min, max, .. },
+                    ..
+                },
+            ) if segment.len > 1 => {
+                let r = segment.range();
+                if a.settable & state == 0 || !all_within(&values[r.clone()], *min, *max) {
+                    // The first value of the run its own entry refuses.
+                    let refused = r.clone().find(|&j| {
+                        !entry(table, vrs[j]).is_some_and(|a| a.accepts_real(state, values[j]))
+                    });
+                    return Err(refused.unwrap_or(k));
+                }
+                retune |= a.parameter;
+            }
+            Some(a) if a.accepts_real(state, values[k]) => retune |= a.parameter,
+            _ => return Err(k),
+        }
+    }
+    Ok(retune)
+}
+
+/// The store of fmi2SetReal, after [`check_reals`] accepted every value:
+/// one call of a setter per segment.
+#[inline(always)]
+pub(crate) fn store_reals<M>(
+    table: &[Access<M>],
+    model: &mut M,
+    vrs: &[u32],
+    values: &[f64],
+    segments: &[Segment],
+) {
+    for &segment in segments {
+        let k = segment.at as usize;
+        if let Some(Access {
+            kind: Kind::Real { set: Some(set), .. },
+            ..
+        }) = entry(table, vrs[k])
+        {
+            match *set {
+                Set::Value(set) => set(model, values[k]),
+                Set::Element { set, index, .. } => {
+                    set(model, index as usize, &values[segment.range()]);
+                }
+            }
+        }
+    }
+}
+
+/// Why [`read_reals`] stopped (the instance words it from the
+/// declarations).
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Fault {
+    /// The value of `vr` is not finite.
+    NonFinite(u32, f64),
+    /// `vr` starts a run its array is now too short for.
+    Short(u32),
+    /// `vr` is not a Real (or not known).
+    NotReal(u32),
+}
+
+/// The read of fmi2GetReal: `vrs` (cut into `segments` by [`get_run`])
+/// into `out`, `time` for vr 0. A run is one call of its slice accessor,
+/// its values checked finite as they are copied.
+#[inline(always)]
+pub(crate) fn read_reals<M>(
+    table: &[Access<M>],
+    model: &M,
+    time: f64,
+    vrs: &[u32],
+    out: &mut [f64],
+    segments: &[Segment],
+) -> Result<(), Fault> {
+    for &segment in segments {
+        let k = segment.at as usize;
+        let vr = vrs[k];
+        match entry(table, vr).map(|a| &a.kind) {
+            Some(Kind::Real {
+                get: Get::Value(get),
+                ..
+            }) => {
+                let x = get(model);
+                if !x.is_finite() {
+                    return Err(Fault::NonFinite(vr, x));
+                }
+                out[k] = x;
+            }
+            Some(Kind::Real {
+                get: Get::Element { slice, index, .. },
+                ..
+            }) => {
+                let r = segment.range();
+                let from = *index as usize;
+                let Some(src) = slice(model).get(from..from + r.len()) else {
+                    return Err(Fault::Short(vr));
+                };
+                for (j, (slot, &x)) in out[r].iter_mut().zip(src).enumerate() {
+                    if !x.is_finite() {
+                        return Err(Fault::NonFinite(vr.wrapping_add(j as u32), x));
+                    }
+                    *slot = x;
+                }
+            }
+            _ if vr == 0 && time.is_finite() => out[k] = time,
+            _ if vr == 0 => return Err(Fault::NonFinite(0, time)),
+            _ => return Err(Fault::NotReal(vr)),
+        }
+    }
+    Ok(())
+}
+
 /// The table of `M`: entry `vr − 1` for value reference `vr` (0 is `time`,
 /// which has no entry).
 pub(crate) fn table<M: Model>() -> Box<[Access<M>]> {
     let variables = M::info().variables;
     let mut table: Box<[Access<M>]> = variables.iter().map(Access::of).collect();
     // Runs, from the last entry back: an element continues the run of the
-    // next entry when that one is the next element of the same function.
+    // next entry when that one is the next element of the same function
+    // (and, for a setter, is set under the same rules).
     for i in (0..table.len().saturating_sub(1)).rev() {
         let (head, tail) = table.split_at_mut(i + 1);
-        let (this, next) = (&mut head[i].kind, &tail[0].kind);
+        let (this, next) = (&mut head[i], &tail[0]);
+        let same_rules = this.settable == next.settable && this.parameter == next.parameter;
+        let Kind::Real {
+            get, set, min, max, ..
+        } = &mut this.kind
+        else {
+            continue;
+        };
+        let Kind::Real {
+            get: next_get,
+            set: next_set,
+            min: next_min,
+            max: next_max,
+        } = &next.kind
+        else {
+            continue;
+        };
         if let (
-            Kind::Real { get, set, .. },
-            Kind::Real {
-                get: next_get,
-                set: next_set,
-                ..
+            Get::Element { slice, index, run },
+            Get::Element {
+                slice: s,
+                index: j,
+                run: r,
             },
-        ) = (this, next)
+        ) = (get, next_get)
         {
-            if let (
-                Get::Element {
-                    slice, index, run, ..
-                },
-                Get::Element {
-                    slice: s,
-                    index: j,
-                    run: r,
-                },
-            ) = (get, next_get)
-            {
-                if std::ptr::fn_addr_eq(*slice, *s) && j.checked_sub(*index) == Some(1) {
-                    *run = r.saturating_add(1);
-                }
+            if std::ptr::fn_addr_eq(*slice, *s) && j.checked_sub(*index) == Some(1) {
+                *run = r.saturating_add(1);
             }
-            if let (
-                Some(Set::Element {
-                    set: f, index, run, ..
-                }),
-                Some(Set::Element {
-                    set: g,
-                    index: j,
-                    run: r,
-                }),
-            ) = (set, next_set)
+        }
+        let same_limits =
+            min.to_bits() == next_min.to_bits() && max.to_bits() == next_max.to_bits();
+        if let (
+            Some(Set::Element { set: f, index, run }),
+            Some(Set::Element {
+                set: g,
+                index: j,
+                run: r,
+            }),
+        ) = (set, next_set)
+        {
+            if std::ptr::fn_addr_eq(*f, *g)
+                && j.checked_sub(*index) == Some(1)
+                && same_rules
+                && same_limits
             {
-                if std::ptr::fn_addr_eq(*f, *g) && j.checked_sub(*index) == Some(1) {
-                    *run = r.saturating_add(1);
-                }
+                *run = r.saturating_add(1);
             }
         }
     }

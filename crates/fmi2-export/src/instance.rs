@@ -13,10 +13,11 @@ use fmi_sys::fmi2::{
 };
 
 pub(crate) use crate::access::Incoming;
-use crate::access::{self, covered, Access, Get, Kind, Set};
+use crate::access::{self, entry, Access, Fault, Kind};
 use crate::declaration;
 use crate::logging::{Callback, Logger};
 use crate::model::{Causality, Model, Value, Variable};
+use crate::plan::Plans;
 use crate::snapshot::{self, Snapshot};
 use crate::state::{Function, State};
 
@@ -79,6 +80,10 @@ pub struct Instance<M: Model> {
     pub(crate) strings: Vec<CString>,
     /// The variables as gets and sets read them, by vr − 1 ([`access`]).
     access: Box<[Access<M>]>,
+    /// The lists fmi2GetReal was called with, cut into runs ([`crate::plan`]).
+    get_plans: Plans,
+    /// The same for fmi2SetReal (a run to set also shares its rules).
+    set_plans: Plans,
 }
 
 /// How an instance is created (the checked arguments of fmi2Instantiate).
@@ -143,6 +148,8 @@ impl<M: Model> Instance<M> {
             states: Vec::new(),
             strings: Vec::new(),
             access: access::table::<M>(),
+            get_plans: Plans::new(info.variables.len() + 1),
+            set_plans: Plans::new(info.variables.len() + 1),
         }))
     }
 
@@ -406,42 +413,24 @@ impl<M: Model> Instance<M> {
         self.applied(backup)
     }
 
-    /// fmi2SetReal: [`Instance::set`] for Real values, which stores a run
+    /// fmi2SetReal: [`Instance::set`] for Real values, which checks a run
     /// of consecutive value references declared as consecutive elements of
-    /// one block ([`crate::RealSet::Element`]) with one call of its setter.
+    /// one block ([`crate::RealSet::Element`]) against its first entry, in
+    /// one pass over its values, and stores it with one call of the block's
+    /// setter. The runs of a list are found once ([`crate::plan`]).
     pub(crate) fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Outcome {
         debug_assert_eq!(vrs.len(), values.len());
-        let (mut retune, bit) = (false, self.state.bit());
-        for (&vr, &x) in vrs.iter().zip(values) {
-            match self.access.get((vr as usize).wrapping_sub(1)) {
-                Some(a) if a.accepts_real(bit, x) => retune |= a.parameter,
-                _ => return Err(self.refusal(vr, Incoming::Real(x))),
-            }
-        }
-        let backup = self.backup_for(retune);
-        let mut k = 0;
-        while k < vrs.len() {
-            // Every entry was checked: a Real with a setter.
-            let Some(Access {
-                kind: Kind::Real { set: Some(set), .. },
-                ..
-            }) = self.access.get((vrs[k] as usize).wrapping_sub(1))
-            else {
-                k += 1;
-                continue;
-            };
-            match *set {
-                Set::Value(set) => {
-                    set(&mut self.model, values[k]);
-                    k += 1;
-                }
-                Set::Element { set, index, run } => {
-                    let n = covered(vrs, k, run);
-                    set(&mut self.model, index as usize, &values[k..k + n]);
-                    k += n;
-                }
-            }
-        }
+        let table = &self.access;
+        let segments = self
+            .set_plans
+            .segments(vrs, |k| access::set_run(table, vrs, k));
+        let retune = match access::check_reals(table, self.state.bit(), vrs, values, segments) {
+            Ok(retune) => retune,
+            Err(k) => return Err(self.refusal(vrs[k], Incoming::Real(values[k]))),
+        };
+        // As backup_for, field by field (the plan is borrowed).
+        let backup = (retune && self.state == State::StepComplete).then(|| self.model.clone());
+        access::store_reals(table, &mut self.model, vrs, values, segments);
         self.applied(backup)
     }
 
@@ -475,59 +464,21 @@ impl<M: Model> Instance<M> {
         // One loop per type: the type is matched once per call, each value
         // costs a look-up in the table and its getter.
         let table = &self.access;
-        let entry = |vr: u32| table.get((vr as usize).wrapping_sub(1)).map(|a| &a.kind);
+        let entry = |vr: u32| entry(table, vr).map(|a| &a.kind);
         match out {
             Outgoing::Real(o) => {
                 debug_assert_eq!(o.len(), vrs.len());
-                let mut k = 0;
-                while k < vrs.len() {
-                    let vr = vrs[k];
-                    match entry(vr) {
-                        Some(Kind::Real {
-                            get: Get::Value(get),
-                            ..
-                        }) => {
-                            let x = get(&self.model);
-                            if !x.is_finite() {
-                                return Err(self.non_finite(vr, x));
-                            }
-                            o[k] = x;
-                            k += 1;
-                        }
-                        // A run of elements: one call of the slice's accessor,
-                        // its values copied while the request goes on with the
-                        // next value references.
-                        Some(Kind::Real {
-                            get: Get::Element { slice, index, run },
-                            ..
-                        }) => {
-                            let limit = (*run as usize).min(vrs.len() - k);
-                            let from = *index as usize;
-                            let Some(src) = slice(&self.model).get(from..from + limit) else {
-                                return Err(self.short_slice(vr));
-                            };
-                            let mut n = 0;
-                            for ((slot, &x), &next) in
-                                o[k..k + limit].iter_mut().zip(src).zip(&vrs[k..])
-                            {
-                                if next != vr.wrapping_add(n as u32) {
-                                    break;
-                                }
-                                if !x.is_finite() {
-                                    return Err(self.non_finite(next, x));
-                                }
-                                *slot = x;
-                                n += 1;
-                            }
-                            k += n;
-                        }
-                        _ if vr == 0 && self.time.is_finite() => {
-                            o[k] = self.time;
-                            k += 1;
-                        }
-                        _ if vr == 0 => return Err(self.non_finite(vr, self.time)),
-                        _ => return Err(self.get_refusal(vr, "Real")),
-                    }
+                let segments = self
+                    .get_plans
+                    .segments(vrs, |k| access::get_run(table, vrs, k));
+                if let Err(fault) =
+                    access::read_reals(table, &self.model, self.time, vrs, o, segments)
+                {
+                    return Err(match fault {
+                        Fault::NonFinite(vr, x) => self.non_finite(vr, x),
+                        Fault::Short(vr) => self.short_slice(vr),
+                        Fault::NotReal(vr) => self.get_refusal(vr, "Real"),
+                    });
                 }
             }
             Outgoing::Integer(o) => {

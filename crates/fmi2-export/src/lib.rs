@@ -55,6 +55,7 @@ pub mod functions;
 pub mod instance;
 pub mod logging;
 pub mod model;
+mod plan;
 pub mod snapshot;
 pub mod state;
 pub mod xml;

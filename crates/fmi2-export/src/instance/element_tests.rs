@@ -38,6 +38,12 @@ struct Blocks {
     /// An input, element 2 of its array (vr 15): it continues `k`'s
     /// indices, but not its run.
     u: [f64; 3],
+    /// One block under different rules (vr 16–21): inputs, the second
+    /// bounded to [−1, 1], then a tunable and a fixed parameter. One run to
+    /// read; to set, runs only where the rules are the same (w2, w3).
+    w: [f64; 6],
+    /// Every call of `w`'s block setter: (first, count).
+    w_calls: Vec<(usize, usize)>,
 }
 
 impl Default for Blocks {
@@ -53,6 +59,8 @@ impl Default for Blocks {
             v: vec![11.0, 12.0],
             k: [1.0, 2.0],
             u: [0.0, 0.0, 15.0],
+            w: [16.0, 0.0, 18.0, 19.0, 20.0, 21.0],
+            w_calls: Vec::new(),
         }
     }
 }
@@ -89,9 +97,17 @@ fn set_u(m: &mut Blocks, first: usize, values: &[f64]) {
     m.u[first..first + values.len()].copy_from_slice(values);
 }
 
+fn w(m: &Blocks) -> &[f64] {
+    &m.w
+}
+fn set_w(m: &mut Blocks, first: usize, values: &[f64]) {
+    m.w[first..first + values.len()].copy_from_slice(values);
+    m.w_calls.push((first, values.len()));
+}
+
 type Var = Variable<Blocks>;
 
-static VARIABLES: [Var; 15] = [
+static VARIABLES: [Var; 21] = [
     Var::input("p0", "", Value::real_element(p, Some(set_p), 0)),
     Var::input("p1", "", Value::real_element(p, Some(set_p), 1)),
     Var::input("s", "", Value::real(|m| m.s, Some(|m, x| m.s = x))).bounds(Some(-5.0), Some(5.0)),
@@ -111,6 +127,14 @@ static VARIABLES: [Var; 15] = [
         .variability(Variability::Tunable)
         .bounds(Some(0.0), Some(10.0)),
     Var::input("u2", "", Value::real_element(u, Some(set_u), 2)),
+    Var::input("w0", "", Value::real_element(w, Some(set_w), 0)),
+    Var::input("w1", "", Value::real_element(w, Some(set_w), 1)).bounds(Some(-1.0), Some(1.0)),
+    Var::input("w2", "", Value::real_element(w, Some(set_w), 2)),
+    Var::input("w3", "", Value::real_element(w, Some(set_w), 3)),
+    Var::parameter("w4", "", Value::real_element(w, Some(set_w), 4))
+        .variability(Variability::Tunable),
+    Var::parameter("w5", "", Value::real_element(w, Some(set_w), 5))
+        .variability(Variability::Fixed),
 ];
 
 /// A test model's description: its identifier and variables, the rest
@@ -215,6 +239,12 @@ fn a_run_is_the_next_elements_of_the_same_function() {
             Some(1),
             Some(2),
             Some(1),
+            Some(1),
+            Some(6),
+            Some(5),
+            Some(4),
+            Some(3),
+            Some(2),
             Some(1)
         ]
     );
@@ -235,6 +265,12 @@ fn a_run_is_the_next_elements_of_the_same_function() {
             None,
             Some(2),
             Some(1),
+            Some(1),
+            Some(1),
+            Some(1),
+            Some(2),
+            Some(1),
+            Some(1),
             Some(1)
         ]
     );
@@ -247,9 +283,16 @@ fn a_get_reads_what_each_getter_reads() {
     let mut i = instance();
     i.model.q = [0.5, -1.5, 2.5];
     i.model.y[3..].copy_from_slice(&[3.5, -4.5]);
-    let lists: [&[u32]; 10] = [
-        &[1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15],
-        &[15, 14, 13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1],
+    let lists: [&[u32]; 13] = [
+        &[
+            1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21,
+        ],
+        &[
+            21, 20, 19, 18, 17, 16, 15, 14, 13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1,
+        ],
+        &[16, 17, 18, 19, 20, 21],
+        &[17, 18, 20, 21],
+        &[16, 17, 18, 18, 19],
         &[6, 7, 8, 9],
         &[5, 7],
         &[5, 5, 6, 0, 7],
@@ -299,7 +342,7 @@ fn a_get_refuses_a_non_finite_element_and_a_short_array() {
 /// call of the block's setter per run.
 #[test]
 fn a_set_stores_what_each_setter_stores() {
-    let cases: [(State, &[u32], &[f64]); 12] = [
+    let cases: [(State, &[u32], &[f64]); 17] = [
         (State::Instantiated, &[1, 2, 3, 4], &[0.1, 0.2, 0.3, 0.4]),
         (State::Instantiated, &[1, 4], &[0.1, 0.4]),
         (State::Instantiated, &[1, 1, 2], &[0.1, 0.5, 0.2]),
@@ -312,6 +355,19 @@ fn a_set_stores_what_each_setter_stores() {
         (State::StepComplete, &[13, 14], &[6.0, 7.0]),
         (State::StepComplete, &[14, 1, 2], &[11.0, 0.0, 0.0]),
         (State::StepComplete, &[13, 14, 15], &[1.0, 2.0, 3.0]),
+        (
+            State::Instantiated,
+            &[16, 17, 18, 19],
+            &[5.0, 0.5, 1.0, 2.0],
+        ),
+        (State::Instantiated, &[16, 17, 18], &[0.0, 3.0, 0.0]),
+        (State::StepComplete, &[20, 21], &[1.0, 2.0]),
+        (
+            State::StepComplete,
+            &[18, 19, 20],
+            &[1.0, f64::INFINITY, 2.0],
+        ),
+        (State::Instantiated, &[19, 20, 21], &[1.0, 2.0, 3.0]),
     ];
     for (state, vrs, values) in cases {
         let (mut fast, mut slow) = (instance(), instance());
@@ -322,12 +378,20 @@ fn a_set_stores_what_each_setter_stores() {
         let b = slow.set(vrs, |k| Incoming::Real(values[k]));
         let what = format!("{vrs:?} = {values:?} in {state}: {b:?}");
         assert_eq!(a, b, "{what}");
-        let kept = |m: &Blocks| (m.p, m.p_set, m.s, m.k, m.u);
+        let kept = |m: &Blocks| (m.p, m.p_set, m.s, m.k, m.u, m.w);
         assert_eq!(kept(&fast.model), kept(&slow.model), "{what}");
     }
     let mut i = instance();
     assert!(i.set_real(&[1, 2, 3, 4], &[0.0; 4]).is_ok());
     assert_eq!(i.model.p_calls, [(0, 2), (2, 1)]);
+    assert!(i
+        .set_real(&[16, 17, 18, 19, 20, 21], &[0.0, 0.5, 1.0, 2.0, 3.0, 4.0])
+        .is_ok());
+    assert_eq!(
+        i.model.w_calls,
+        [(0, 1), (1, 1), (2, 2), (4, 1), (5, 1)],
+        "a run is cut where the rules change"
+    );
 }
 
 /// Element declarations that do not fit their array.
@@ -375,4 +439,43 @@ fn an_element_beyond_its_array_is_a_declaration_error() {
         "{e}"
     );
     assert!(declaration::check_declaration::<Blocks>().is_ok());
+}
+
+/// A list met again takes its plan ([`crate::plan`]): the values are read
+/// and stored anew, and a list changed in place between two calls is cut
+/// anew, each call doing what one-by-one access does.
+#[test]
+fn a_list_seen_before_reads_and_stores_the_current_values() {
+    let mut i = instance();
+    let mut vrs = [5, 6, 7, 8, 9];
+    let mut out = [0.0; 5];
+    for round in 0..3 {
+        i.model.q = [f64::from(round), 1.0, 2.0];
+        assert!(i.get(&vrs, Outgoing::Real(&mut out)).is_ok());
+        assert_eq!(out, [f64::from(round), 1.0, 2.0, 8.0, 9.0], "round {round}");
+    }
+    vrs.swap(1, 3);
+    assert!(i.get(&vrs, Outgoing::Real(&mut out)).is_ok());
+    assert_eq!(out, [2.0, 8.0, 2.0, 1.0, 9.0]);
+
+    let (mut fast, mut slow) = (instance(), instance());
+    let mut vrs = [1, 2, 4, 16, 17];
+    for (round, values) in [
+        [0.1, 0.2, 0.4, 0.5, 0.6],
+        [1.1, 1.2, 1.4, 1.5, 3.0],
+        [2.1, 2.2, 2.4, 2.5, 0.7],
+    ]
+    .iter()
+    .enumerate()
+    {
+        if round == 2 {
+            vrs.swap(0, 2);
+        }
+        let a = fast.set_real(&vrs, values);
+        let b = slow.set(&vrs, |k| Incoming::Real(values[k]));
+        assert_eq!(a, b, "round {round}");
+        assert_eq!((fast.model.p, fast.model.w), (slow.model.p, slow.model.w));
+    }
+    // Round 1 is refused (w1 = 3 is outside [−1, 1]): nothing stored.
+    assert_eq!(fast.model.p_calls, [(0, 2), (2, 1), (2, 1), (1, 1), (0, 1)]);
 }
