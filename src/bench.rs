@@ -18,6 +18,8 @@
 //!   the monolithic floor: [`Plant`] and [`Controller`] in the order of a
 //!   Gauss–Seidel master, stepping over the master's t_{k+1} − t_k (the two
 //!   loops compute the same numbers bit for bit), each step's row stored;
+//!   each three times, alternating, the round's figure of each the median
+//!   of its three ([`LOOP_PAIRS`]);
 //! - the whole `uaav run` process against the whole process of the
 //!   monolithic example (`examples/closed_loop`, results written to a file);
 //! - when a Python with fmpy is found: the loop driven from fmpy (the batch
@@ -52,6 +54,11 @@ const H: f64 = 1e-3;
 const TAU: [f64; 6] = [200.0, 0.0, 30.0, 0.0, -100.0, 0.0];
 /// Stop time of the loop with a pythonfmu plant (s): 100 steps of 1 ms.
 const PYTHONFMU_STOP: f64 = 0.1;
+/// How many times a round runs the FMI loop and the monolithic floor
+/// (alternating): one run of either, about 25 ms, can be stretched by a few
+/// per cent by whatever else the machine does; the median of three is not,
+/// unless two of them are.
+const LOOP_PAIRS: usize = 3;
 
 /// The disturbance configurations of the plant measurement: name and the
 /// values of `synthetic.enabled`, `wind.enabled`, `waves.enabled`.
@@ -462,16 +469,23 @@ pub fn bench(config: &BenchConfig) -> Result<Report, BenchError> {
                 .push(ns);
         }
 
-        let mut run = RunConfig::new(&config.ssp);
-        run.scheme = Scheme::GaussSeidel;
-        run.progress = false;
-        let result = master::run(&run)?;
-        let mono = monolithic_loop_s(result.steps, result.step)?;
-        loop_steps = result.steps;
-        fmi_loop.push(result.loop_time_s);
-        fmi_step.push(result.loop_time_s * 1e9 / result.steps as f64);
-        mono_loop.push(mono);
-        overhead.push(result.loop_time_s / mono);
+        // The two loops LOOP_PAIRS times each, alternating; the round's
+        // figure of each is its median, the ratio theirs.
+        let (mut fmi_times, mut mono_times) = (Vec::new(), Vec::new());
+        for _ in 0..LOOP_PAIRS {
+            let mut run = RunConfig::new(&config.ssp);
+            run.scheme = Scheme::GaussSeidel;
+            run.progress = false;
+            let result = master::run(&run)?;
+            mono_times.push(monolithic_loop_s(result.steps, result.step)?);
+            fmi_times.push(result.loop_time_s);
+            loop_steps = result.steps;
+        }
+        let (fmi_s, mono_s) = (Stat::of(&fmi_times).median, Stat::of(&mono_times).median);
+        fmi_loop.push(fmi_s);
+        fmi_step.push(fmi_s * 1e9 / loop_steps as f64);
+        mono_loop.push(mono_s);
+        overhead.push(fmi_s / mono_s);
 
         if let Some(example) = &config.monolithic_example {
             let exe = std::env::current_exe()?;

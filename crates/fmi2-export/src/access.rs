@@ -102,15 +102,6 @@ pub(crate) fn covered(vrs: &[u32], k: usize, run: u16) -> usize {
     n
 }
 
-/// Whether every value of `xs` is finite and within min..=max: one
-/// pass without a branch per value (vectorised), for the values of a run.
-#[inline(always)]
-pub(crate) fn all_within(xs: &[f64], min: f64, max: f64) -> bool {
-    xs.iter().fold(true, |all, &x| {
-        all & (x.abs() < f64::INFINITY) & (x >= min) & (x <= max)
-    })
-}
-
 /// The table's entry of `vr` (entry `vr − 1`; none for `time` and for an
 /// unknown value reference).
 #[inline(always)]
@@ -174,7 +165,8 @@ pub(crate) fn check_reals<M>(
                 },
             ) if segment.len > 1 => {
                 let r = segment.range();
-                if a.settable & state == 0 || !all_within(&values[r.clone()], *min, *max) {
+                let within = |&x: &f64| x.is_finite() && x >= *min && x <= *max;
+                if a.settable & state == 0 || !values[r.clone()].iter().all(within) {
                     // The first value of the run its own entry refuses.
                     let refused = r.clone().find(|&j| {
                         !entry(table, vrs[j]).is_some_and(|a| a.accepts_real(state, values[j]))

@@ -95,6 +95,22 @@ pub(crate) struct Setup<'a> {
     pub logging_on: bool,
 }
 
+/// A copy of `model` on the heap (a retune's backup: out of line and off
+/// the stack, which the step path then does not have to reserve).
+#[cold]
+#[inline(never)]
+fn backup<M: Model>(model: &M) -> Box<M> {
+    Box::new(model.clone())
+}
+
+/// An error message, formatted out of line: the branch that makes it is
+/// then known to be cold and laid out away from the step path.
+#[cold]
+#[inline(never)]
+fn cold_message(args: std::fmt::Arguments<'_>) -> String {
+    args.to_string()
+}
+
 fn describe<M>(v: &Variable<M>, vr: u32) -> String {
     format!("variable `{}` (vr {vr})", v.name)
 }
@@ -161,30 +177,14 @@ impl<M: Model> Instance<M> {
         function: Function,
         work: impl FnOnce(&mut Self) -> Outcome,
     ) -> fmi2Status {
-        let name = function.name();
         if !function.allowed_in(self.state) {
-            self.log.error(format_args!(
-                "{name}: illegal call sequence in state {}",
-                self.state
-            ));
-            if self.state != State::Fatal {
-                self.state = State::Error;
-            }
-            return ERROR;
+            return self.illegal(function);
         }
+        // The failures are out of line: what every call runs stays short.
         let status = match catch_unwind(AssertUnwindSafe(|| work(self))) {
             Ok(Ok(status)) => status,
-            Ok(Err(reason)) => {
-                self.log.error(format_args!("{name}: {reason}"));
-                ERROR
-            }
-            Err(panic) => {
-                let what = panic_message(panic.as_ref());
-                self.log.fatal(format_args!(
-                    "{name}: the model panicked ({what}); the instance is unusable"
-                ));
-                FATAL
-            }
+            Ok(Err(reason)) => return self.failed(function, &reason),
+            Err(panic) => return self.panicked(function, panic.as_ref()),
         };
         if status == FATAL {
             self.state = State::Fatal;
@@ -192,6 +192,45 @@ impl<M: Model> Instance<M> {
             self.state = State::Error;
         }
         status
+    }
+
+    /// A call the state table does not allow in this state: logged,
+    /// fmi2Error (the state becomes Error, unless it is Fatal).
+    #[cold]
+    #[inline(never)]
+    fn illegal(&mut self, function: Function) -> fmi2Status {
+        self.log.error(format_args!(
+            "{}: illegal call sequence in state {}",
+            function.name(),
+            self.state
+        ));
+        if self.state != State::Fatal {
+            self.state = State::Error;
+        }
+        ERROR
+    }
+
+    /// The work of `function` failed for `reason`: logged, fmi2Error.
+    #[cold]
+    #[inline(never)]
+    fn failed(&mut self, function: Function, reason: &str) -> fmi2Status {
+        self.log
+            .error(format_args!("{}: {reason}", function.name()));
+        self.state = State::Error;
+        ERROR
+    }
+
+    /// The model panicked in the work of `function`: logged, fmi2Fatal.
+    #[cold]
+    #[inline(never)]
+    fn panicked(&mut self, function: Function, panic: &(dyn std::any::Any + Send)) -> fmi2Status {
+        let what = panic_message(panic);
+        self.log.fatal(format_args!(
+            "{}: the model panicked ({what}); the instance is unusable",
+            function.name()
+        ));
+        self.state = State::Fatal;
+        FATAL
     }
 
     /// fmi2SetDebugLogging with the category names already decoded.
@@ -423,34 +462,47 @@ impl<M: Model> Instance<M> {
         let table = &self.access;
         let segments = self
             .set_plans
-            .segments(vrs, |k| access::set_run(table, vrs, k));
+            .segments(vrs, &|k| access::set_run(table, vrs, k));
         let retune = match access::check_reals(table, self.state.bit(), vrs, values, segments) {
             Ok(retune) => retune,
             Err(k) => return Err(self.refusal(vrs[k], Incoming::Real(values[k]))),
         };
         // As backup_for, field by field (the plan is borrowed).
-        let backup = (retune && self.state == State::StepComplete).then(|| self.model.clone());
+        let backup = (retune && self.state == State::StepComplete).then(|| backup(&self.model));
         access::store_reals(table, &mut self.model, vrs, values, segments);
         self.applied(backup)
     }
 
     /// The model before a set that retunes a parameter at a communication
     /// point (`retune`), to restore if the new values fail validation.
-    fn backup_for(&self, retune: bool) -> Option<M> {
-        (retune && self.state == State::StepComplete).then(|| self.model.clone())
+    fn backup_for(&self, retune: bool) -> Option<Box<M>> {
+        (retune && self.state == State::StepComplete).then(|| backup(&self.model))
     }
 
     /// After a set: the outputs are stale; a retuned model (`backup` is
     /// its previous self) is validated, and restored if it fails.
-    fn applied(&mut self, backup: Option<M>) -> Outcome {
+    fn applied(&mut self, backup: Option<Box<M>>) -> Outcome {
         self.dirty = true;
-        if let Some(backup) = backup {
-            if let Err(e) = self.model.validate() {
-                self.model = backup;
-                return Err(format!("{e}; the previous parameter values are kept"));
-            }
-            self.model.parameters_changed(self.time);
+        match backup {
+            Some(backup) => self.retuned(backup),
+            None => Ok(OK),
         }
+    }
+
+    /// A set that retuned a parameter: the model validated, restored to
+    /// `backup` if it fails, else told its parameters changed.
+    #[cold]
+    #[inline(never)]
+    #[expect(
+        clippy::boxed_local,
+        reason = "the backup is a whole model: it stays on the heap until it is restored"
+    )]
+    fn retuned(&mut self, backup: Box<M>) -> Outcome {
+        if let Err(e) = self.model.validate() {
+            self.model = *backup;
+            return Err(format!("{e}; the previous parameter values are kept"));
+        }
+        self.model.parameters_changed(self.time);
         Ok(OK)
     }
 
@@ -470,7 +522,7 @@ impl<M: Model> Instance<M> {
                 debug_assert_eq!(o.len(), vrs.len());
                 let segments = self
                     .get_plans
-                    .segments(vrs, |k| access::get_run(table, vrs, k));
+                    .segments(vrs, &|k| access::get_run(table, vrs, k));
                 if let Err(fault) =
                     access::read_reals(table, &self.model, self.time, vrs, o, segments)
                 {
@@ -569,31 +621,31 @@ impl<M: Model> Instance<M> {
     /// [`Model::check`] must pass, else fmi2Error.
     pub(crate) fn do_step(&mut self, t: f64, h: f64) -> Outcome {
         if !(h.is_finite() && h > 0.0) {
-            return Err(format!(
+            return Err(cold_message(format_args!(
                 "communicationStepSize {h} is not positive and finite"
-            ));
+            )));
         }
         if !t.is_finite() || (t - self.time).abs() > TIME_RTOL * self.time.abs().max(1.0) {
-            return Err(format!(
+            return Err(cold_message(format_args!(
                 "currentCommunicationPoint {t} is not where the instance stands (t = {})",
                 self.time
-            ));
+            )));
         }
         let end = t + h;
         if let Some(stop) = self.stop_time {
             if end > stop + TIME_RTOL * stop.abs().max(1.0) {
-                return Err(format!(
+                return Err(cold_message(format_args!(
                     "a step of {h} from {t} would pass the stop time {stop}"
-                ));
+                )));
             }
         }
         let start = self.time;
         if !end.is_finite() || ((end - t) - h).abs() > STEP_RESOLUTION * h || end <= start {
-            return Err(format!(
+            return Err(cold_message(format_args!(
                 "a step of {h} from {t} cannot be represented: the time's resolution there \
                  is {:e} s",
                 ulp(t)
-            ));
+            )));
         }
         self.dirty = true;
         match self.model.do_step(start, end - start, &self.log) {
@@ -610,12 +662,14 @@ impl<M: Model> Instance<M> {
                     ));
                     return Ok(DISCARD);
                 }
-                _ => return Err(format!("at t = {start}: {e}")),
+                _ => return Err(cold_message(format_args!("at t = {start}: {e}"))),
             },
         }
-        self.model
-            .check()
-            .map_err(|e| format!("the step from {start} to {end} gave an invalid state: {e}"))?;
+        self.model.check().map_err(|e| {
+            cold_message(format_args!(
+                "the step from {start} to {end} gave an invalid state: {e}"
+            ))
+        })?;
         self.time = end;
         self.last_step = OK;
         Ok(OK)

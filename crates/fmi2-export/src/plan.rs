@@ -70,9 +70,9 @@ impl Plans {
     /// The segments of `vrs`: those of the plan of an equal list if there
     /// is one, else of a new plan cut by `run` (the length of the segment
     /// that starts at position `k`: at least 1, at most what is left).
-    /// The plan used last is tried first.
-    #[inline]
-    pub fn segments(&mut self, vrs: &[u32], run: impl Fn(usize) -> usize) -> &[Segment] {
+    /// The plan used last is tried first. (One copy for gets and sets.)
+    #[inline(never)]
+    pub fn segments(&mut self, vrs: &[u32], run: &dyn Fn(usize) -> usize) -> &[Segment] {
         let i = match self.plans.get(self.last) {
             Some(p) if p.vrs == vrs => self.last,
             _ => match self.plans.iter().position(|p| p.vrs == vrs) {
@@ -88,7 +88,7 @@ impl Plans {
     /// list).
     #[cold]
     #[inline(never)]
-    fn make(&mut self, vrs: &[u32], run: impl Fn(usize) -> usize) -> usize {
+    fn make(&mut self, vrs: &[u32], run: &dyn Fn(usize) -> usize) -> usize {
         if self.plans.len() < SLOTS {
             self.plans.push(Plan::default());
         }
@@ -145,7 +145,7 @@ mod tests {
     }
 
     fn cut(p: &mut Plans, vrs: &[u32]) -> Vec<(u32, u32)> {
-        p.segments(vrs, run(vrs))
+        p.segments(vrs, &run(vrs))
             .iter()
             .map(|s| (s.at, s.len))
             .collect()
@@ -165,7 +165,7 @@ mod tests {
         let mut vrs = vec![2, 3, 4, 9];
         assert_eq!(cut(&mut p, &vrs), [(0, 3), (3, 1)]);
         // The same list: the plan's segments, whatever `run` says now.
-        let seen = p.segments(&vrs, |_| 1).len();
+        let seen = p.segments(&vrs, &|_| 1).len();
         assert_eq!(seen, 2);
         // Changed in place, same length: a new plan.
         vrs[0] = 1;
