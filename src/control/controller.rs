@@ -347,37 +347,32 @@ impl Committed {
     /// Whether every number of the sample is finite (what is committed must
     /// be, so that no later output inherits a NaN).
     pub fn is_finite(&self) -> bool {
-        let (o, f, ob) = (&self.output, &self.filter, &self.observer);
-        let (b, m4) = (self.b.as_slice(), self.m4.as_slice());
-        let tau = o.tau.as_slice();
-        [self.t, ob.t_meas, o.lyapunov]
-            .iter()
-            .all(|x| x.is_finite())
-            && all_finite(&[
-                self.x1.as_ref(),
-                self.x2.as_ref(),
-                self.f2.as_ref(),
-                quad(&b[..4]),
-                quad(&b[4..8]),
-                quad(&b[8..12]),
-                quad(&b[12..]),
-                quad(&m4[..4]),
-                quad(&m4[4..8]),
-                quad(&m4[8..12]),
-                quad(&m4[12..]),
-                self.d_a_hat.as_ref(),
-                self.alpha1.as_ref(),
-                ob.d.as_ref(),
-                ob.d_rate.as_ref(),
-                f.alpha_f.as_ref(),
-                f.alpha_f_dot.as_ref(),
-                f.xi.as_ref(),
-                quad(&tau[..4]),
-                quad(&tau[2..]),
-                o.disturbance_estimate.as_ref(),
-                o.reference.as_ref(),
-                o.error.as_ref(),
-            ])
+        let o = &self.output;
+        let f = &self.filter;
+        let ob = &self.observer;
+        [
+            self.x1.as_slice(),
+            self.x2.as_slice(),
+            self.f2.as_slice(),
+            self.b.as_slice(),
+            self.m4.as_slice(),
+            self.d_a_hat.as_slice(),
+            self.alpha1.as_slice(),
+            ob.d.as_slice(),
+            ob.d_rate.as_slice(),
+            f.alpha_f.as_slice(),
+            f.alpha_f_dot.as_slice(),
+            f.xi.as_slice(),
+            o.tau.as_slice(),
+            o.disturbance_estimate.as_slice(),
+            o.reference.as_slice(),
+            o.error.as_slice(),
+        ]
+        .iter()
+        .all(|v| v.iter().all(|x| x.is_finite()))
+            && [self.t, ob.t_meas, o.lyapunov]
+                .iter()
+                .all(|x| x.is_finite())
     }
 
     /// The state predicted at `t` from this sample (docs/controller.md
@@ -458,22 +453,6 @@ impl Controller<NominalModel> {
         let model = NominalModel::new(&params.nominal).map_err(|e| e.within("nominal"))?;
         Ok(Self::assemble(params, model))
     }
-}
-
-/// Whether every number of `blocks` is finite. Out of line, one loop over
-/// blocks of four (each checked without a branch): it runs once a sample,
-/// where a check unrolled over a hundred numbers would take room in the
-/// instruction cache that the physics needs.
-#[inline(never)]
-fn all_finite(blocks: &[&[f64; 4]]) -> bool {
-    blocks.iter().fold(true, |all, b| {
-        all & b.iter().fold(true, |all, x| all & x.is_finite())
-    })
-}
-
-/// Four numbers of a slice of four as a block of [`all_finite`].
-fn quad(s: &[f64]) -> &[f64; 4] {
-    s.try_into().expect("a slice of four numbers")
 }
 
 /// [X Y Z M] of τ = [X Y Z K M N]: the channels of the 4-DOF model.
@@ -573,25 +552,18 @@ impl<N: NominalDynamics> Controller<N> {
         external: &ReferenceSample,
         sample: Sample,
     ) -> Result<ControlOutput, ControlError> {
-        let x = measured.as_slice();
         let applied = match &sample {
-            Sample::Measured { applied: Some(a) } => {
-                [quad(&a.as_slice()[..4]), quad(&a.as_slice()[2..])]
-            }
-            // Nothing more to check: the state's first four numbers again.
-            _ => [quad(&x[..4]); 2],
+            Sample::Measured { applied: Some(a) } => a.as_slice(),
+            _ => &[],
         };
-        if !(t.is_finite()
-            && all_finite(&[
-                quad(&x[..4]),
-                quad(&x[4..8]),
-                quad(&x[8..]),
-                external.x1d.as_ref(),
-                external.dx1d.as_ref(),
-                external.ddx1d.as_ref(),
-                applied[0],
-                applied[1],
-            ]))
+        if !t.is_finite()
+            || measured
+                .iter()
+                .chain(external.x1d.iter())
+                .chain(external.dx1d.iter())
+                .chain(external.ddx1d.iter())
+                .chain(applied)
+                .any(|v| !v.is_finite())
         {
             return Err(ControlError::NotFinite);
         }

@@ -83,14 +83,6 @@ impl UaavPlant {
     }
 }
 
-/// Whether every number of `parts` is finite: out of line and a plain
-/// loop, so that the check after every step takes little room in the
-/// instruction cache the physics needs.
-#[inline(never)]
-fn all_finite(parts: &[&[f64]]) -> bool {
-    parts.iter().all(|part| part.iter().all(|x| x.is_finite()))
-}
-
 /// A parameter error as a model error naming the FMI variable of the
 /// field at fault ([`FIELD_NAMES`]). A field without a row (none that
 /// [`PlantParams::validate`] reports: the tests check it) is still an
@@ -180,13 +172,14 @@ impl Model for UaavPlant {
 
     /// The state, the held τ and every output beyond x are finite.
     fn check(&self) -> Result<(), ModelError> {
-        if !all_finite(&[self.x.as_slice()]) {
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        if !finite(self.x.as_slice()) {
             return Err(ModelError::new("the state [eta; nu] is not finite"));
         }
-        if !all_finite(&[
-            self.disturbance.as_slice(),
-            &[self.immersion, self.wave_elevation],
-        ]) {
+        if !(finite(self.disturbance.as_slice())
+            && self.immersion.is_finite()
+            && self.wave_elevation.is_finite())
+        {
             return Err(ModelError::new(
                 "the disturbance, immersion or wave elevation is not finite",
             ));
