@@ -95,6 +95,13 @@ pub(crate) struct Setup<'a> {
     pub logging_on: bool,
 }
 
+/// The model before a set in `state` that retunes a parameter at a
+/// communication point (`retune`), to restore if the new values fail
+/// validation (a free function: `set_real` holds a borrow of the plans).
+fn backup_for<M: Model>(model: &M, state: State, retune: bool) -> Option<Box<M>> {
+    (retune && state == State::StepComplete).then(|| backup(model))
+}
+
 /// A copy of `model` on the heap (a retune's backup: out of line and off
 /// the stack, which the step path then does not have to reserve).
 #[cold]
@@ -443,7 +450,7 @@ impl<M: Model> Instance<M> {
         for (k, &vr) in vrs.iter().enumerate() {
             retune |= self.check_set(vr, value(k))?.parameter;
         }
-        let backup = self.backup_for(retune);
+        let backup = backup_for(&self.model, self.state, retune);
         for (k, &vr) in vrs.iter().enumerate() {
             if let Some(a) = self.access.get((vr as usize).wrapping_sub(1)) {
                 a.apply(&mut self.model, value(k));
@@ -467,16 +474,9 @@ impl<M: Model> Instance<M> {
             Ok(retune) => retune,
             Err(k) => return Err(self.refusal(vrs[k], Incoming::Real(values[k]))),
         };
-        // As backup_for, field by field (the plan is borrowed).
-        let backup = (retune && self.state == State::StepComplete).then(|| backup(&self.model));
+        let backup = backup_for(&self.model, self.state, retune);
         access::store_reals(table, &mut self.model, vrs, values, segments);
         self.applied(backup)
-    }
-
-    /// The model before a set that retunes a parameter at a communication
-    /// point (`retune`), to restore if the new values fail validation.
-    fn backup_for(&self, retune: bool) -> Option<Box<M>> {
-        (retune && self.state == State::StepComplete).then(|| backup(&self.model))
     }
 
     /// After a set: the outputs are stale; a retuned model (`backup` is
@@ -513,10 +513,11 @@ impl<M: Model> Instance<M> {
             self.model.update_outputs(self.time);
             self.dirty = false;
         }
-        // One loop per type: the type is matched once per call, each value
-        // costs a look-up in the table and its getter.
+        // One loop per type: the type is matched once per call; a value
+        // costs a look-up in the table and its getter (Reals: a segment of
+        // the list's plan, one accessor call for a run).
         let table = &self.access;
-        let entry = |vr: u32| entry(table, vr).map(|a| &a.kind);
+        let kind_of = |vr: u32| entry(table, vr).map(|a| &a.kind);
         match out {
             Outgoing::Real(o) => {
                 debug_assert_eq!(o.len(), vrs.len());
@@ -536,7 +537,7 @@ impl<M: Model> Instance<M> {
             Outgoing::Integer(o) => {
                 debug_assert_eq!(o.len(), vrs.len());
                 for (slot, &vr) in o.iter_mut().zip(vrs) {
-                    *slot = match entry(vr) {
+                    *slot = match kind_of(vr) {
                         Some(Kind::Integer { get, .. }) => get(&self.model),
                         _ => return Err(self.get_refusal(vr, "Integer")),
                     };
@@ -545,7 +546,7 @@ impl<M: Model> Instance<M> {
             Outgoing::Boolean(o) => {
                 debug_assert_eq!(o.len(), vrs.len());
                 for (slot, &vr) in o.iter_mut().zip(vrs) {
-                    *slot = match entry(vr) {
+                    *slot = match kind_of(vr) {
                         Some(Kind::Boolean { get, .. }) => i32::from(get(&self.model)),
                         _ => return Err(self.get_refusal(vr, "Boolean")),
                     };
@@ -554,7 +555,7 @@ impl<M: Model> Instance<M> {
             Outgoing::String => {
                 self.strings.clear();
                 for &vr in vrs {
-                    let Some(Kind::String { get, .. }) = entry(vr) else {
+                    let Some(Kind::String { get, .. }) = kind_of(vr) else {
                         return Err(self.get_refusal(vr, "String"));
                     };
                     let s = CString::new(get(&self.model))
