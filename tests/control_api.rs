@@ -4,7 +4,8 @@
 use nalgebra::Vector6;
 use serde::{de::DeserializeOwned, Serialize};
 use uaav::control::{
-    Controller, ControllerParams, ObserverOrder, Reference, ReferenceMode, ReferenceSample, Sample,
+    ControlError, Controller, ControllerParams, ObserverOrder, Reference, ReferenceMode,
+    ReferenceSample, Sample,
 };
 use uaav::physics::{Plant, PlantParams, State};
 
@@ -82,6 +83,67 @@ fn a_commit_after_reading_its_outputs_is_a_commit_alone() {
             );
             step(&plant, t, &mut x, &a.tau);
         }
+    }
+}
+
+/// Evaluate then accept is a commit: the same output and committed sample,
+/// bit for bit, over a closed loop of each observer order; the pending
+/// sample's output is `output`'s. Evaluating changes nothing, and a
+/// pending sample evaluated before a commit or a reset is refused as stale,
+/// leaving the controller as it was.
+#[test]
+fn evaluate_then_accept_is_a_commit_and_a_stale_sample_is_refused() {
+    let plant = Plant::new(PlantParams::default()).unwrap();
+    for order in [
+        ObserverOrder::Off,
+        ObserverOrder::First,
+        ObserverOrder::Second,
+    ] {
+        let mut cp = ControllerParams::default();
+        cp.observer.order = order;
+        let mut two_part = Controller::new(cp.clone()).unwrap();
+        let mut alone = Controller::new(cp).unwrap();
+        let ext = ReferenceSample::default();
+        let mut x = plant.initial_state();
+        for k in 0..200 {
+            let t = k as f64 * 1e-3;
+            let sample = if k % 3 == 2 { Sample::Held } else { GS };
+            let before = two_part.committed().copied();
+            let pending = two_part.evaluate(t, &x, &ext, sample).unwrap();
+            assert_eq!(two_part.committed().copied(), before, "evaluate changed it");
+            assert_eq!(*pending.output(), two_part.output(t, &x, &ext, sample));
+            assert_eq!(pending.t(), t);
+            let a = two_part.accept(pending).unwrap();
+            let b = alone.commit(t, &x, &ext, sample).unwrap();
+            assert_eq!(a, b, "{order:?}, step {k}");
+            assert_eq!(
+                two_part.committed(),
+                alone.committed(),
+                "{order:?}, step {k}"
+            );
+            // The same pending sample again: the commit made it stale.
+            let err = two_part.accept(pending).unwrap_err();
+            assert!(
+                matches!(err, ControlError::Stale { t: at } if at == t),
+                "{err}"
+            );
+            assert_eq!(two_part.committed(), alone.committed());
+            step(&plant, t, &mut x, &a.tau);
+        }
+        let pending = two_part.evaluate(0.3, &x, &ext, GS).unwrap();
+        two_part.reset();
+        assert!(matches!(
+            two_part.accept(pending),
+            Err(ControlError::Stale { .. })
+        ));
+        assert_eq!(two_part.committed(), None);
+        // evaluate refuses what commit refuses.
+        let mut bad = x;
+        bad[3] = f64::NAN;
+        assert_eq!(
+            two_part.evaluate(0.3, &bad, &ext, GS).unwrap_err(),
+            ControlError::NotFinite
+        );
     }
 }
 

@@ -10,7 +10,11 @@
 //! - [`Controller::commit`] accepts the sample at `t`: it computes the same
 //!   output and stores it, with the observer and command-filter states it
 //!   implies. Call it once per communication point, at the start of the
-//!   step that leaves it.
+//!   step that leaves it. It is [`Controller::evaluate`] (the checked
+//!   evaluation, a [`Pending`] sample) then [`Controller::accept`]: a
+//!   caller that read the outputs of the sample it is about to commit (an
+//!   FMU: the outputs at a communication point, then fmi2DoStep) evaluates
+//!   once and accepts what it read.
 //! - The [`Sample`] argument says what the inputs are. [`Sample::Measured`]:
 //!   a new measurement of the plant at `t`; the observer folds in the
 //!   velocity increment since the committed sample, minus the acceleration
@@ -24,8 +28,6 @@
 //!   filters move on to `t`.
 //!
 //! Nothing allocates.
-use std::cell::RefCell;
-
 use nalgebra::{Matrix4, Vector4, Vector6};
 use serde::{Deserialize, Serialize};
 
@@ -257,6 +259,34 @@ pub enum ControlError {
         /// Sample time, s.
         t: f64,
     },
+    /// [`Controller::accept`] of a [`Pending`] sample evaluated before the
+    /// controller last changed.
+    Stale {
+        /// Sample time, s.
+        t: f64,
+    },
+}
+
+/// A sample evaluated and checked by [`Controller::evaluate`] and not yet
+/// accepted: its output, and what [`Controller::accept`] commits if the
+/// controller has not changed since.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pending {
+    committed: Committed,
+    /// [`Controller`]'s `generation` at the evaluation.
+    generation: u64,
+}
+
+impl Pending {
+    /// The output of the sample.
+    pub fn output(&self) -> &ControlOutput {
+        &self.committed.output
+    }
+
+    /// The sample time, s.
+    pub fn t(&self) -> f64 {
+        self.committed.t
+    }
 }
 
 impl std::fmt::Display for ControlError {
@@ -273,6 +303,11 @@ impl std::fmt::Display for ControlError {
                 f,
                 "the sample at t = {t} s gives a non-finite control or observer state \
                  (a step too short, or parameters too large for double precision)"
+            ),
+            ControlError::Stale { t } => write!(
+                f,
+                "the sample at t = {t} s was evaluated before the controller last changed \
+                 (a commit or reset since): evaluate it again"
             ),
         }
     }
@@ -406,43 +441,12 @@ pub struct Controller<N = NominalModel> {
     /// Held samples are evaluated for the predicted state (always, but for
     /// [`Controller::hold_stale_state_for_test`]).
     predict_held: bool,
-    /// The last evaluation and the inputs it was made for, so that a commit
-    /// of the sample whose outputs were just read (what an FMU does: the
-    /// outputs at a communication point, then fmi2DoStep) computes it once.
-    /// Not part of the state: cleared by everything that changes what an
-    /// evaluation depends on, and empty after deserialization.
+    /// Raised by everything that changes what an evaluation depends on
+    /// besides its inputs (a commit, a reset, the test switches): a
+    /// [`Pending`] sample of another generation is stale. Not part of the
+    /// state (a deserialized controller has no pending samples).
     #[serde(skip)]
-    memo: RefCell<Option<(EvaluationKey, Committed)>>,
-}
-
-/// The inputs of one evaluation, bit for bit: t, the measured state, the
-/// external reference, and the sample (kind and applied τ).
-type EvaluationKey = [u64; 32];
-
-fn evaluation_key(t: f64, x: &State, external: &ReferenceSample, sample: Sample) -> EvaluationKey {
-    let mut k = [0u64; 32];
-    let (kind, applied) = match sample {
-        Sample::Measured { applied: Some(a) } => (2, a),
-        Sample::Measured { applied: None } => (1, Vector6::zeros()),
-        Sample::Held => (0, Vector6::zeros()),
-    };
-    k[0] = t.to_bits();
-    let mut at = 1;
-    for part in [
-        x.as_slice(),
-        external.x1d.as_slice(),
-        external.dx1d.as_slice(),
-        external.ddx1d.as_slice(),
-        applied.as_slice(),
-    ] {
-        for (slot, v) in k[at..at + part.len()].iter_mut().zip(part) {
-            *slot = v.to_bits();
-        }
-        at += part.len();
-    }
-    debug_assert_eq!(at, 31);
-    k[31] = kind;
-    k
+    generation: u64,
 }
 
 impl Controller<NominalModel> {
@@ -477,7 +481,7 @@ impl<N: NominalDynamics> Controller<N> {
             committed: None,
             coupling_sign: 1.0,
             predict_held: true,
-            memo: RefCell::new(None),
+            generation: 0,
         }
     }
 
@@ -502,7 +506,7 @@ impl<N: NominalDynamics> Controller<N> {
     /// from its first measurement ([`super::observer`], "Warm start").
     pub fn reset(&mut self) {
         self.committed = None;
-        self.memo.replace(None);
+        self.generation += 1;
     }
 
     /// Replace the sign of the coupling term by the +f₁ᵀe₁ of the paper's
@@ -511,7 +515,7 @@ impl<N: NominalDynamics> Controller<N> {
     #[doc(hidden)]
     pub fn flip_coupling_sign_for_test(&mut self) {
         self.coupling_sign = -self.coupling_sign;
-        self.memo.replace(None);
+        self.generation += 1;
     }
 
     /// Evaluate [`Sample::Held`] samples for the state as given instead of
@@ -521,7 +525,7 @@ impl<N: NominalDynamics> Controller<N> {
     #[doc(hidden)]
     pub fn hold_stale_state_for_test(&mut self) {
         self.predict_held = false;
-        self.memo.replace(None);
+        self.generation += 1;
     }
 
     /// The control and the other outputs at time `t` for the state
@@ -537,14 +541,14 @@ impl<N: NominalDynamics> Controller<N> {
         external: &ReferenceSample,
         sample: Sample,
     ) -> ControlOutput {
-        self.evaluate(t, measured, external, sample).output
+        self.compute(t, measured, external, sample).output
     }
 
     /// Accept the sample at `t` (module doc) and return its output. Refuses
     /// a time before the committed sample and non-finite inputs (state,
     /// reference, applied τ), leaving the controller as it was. A second
     /// commit at the same `t` replaces the output but does not measure
-    /// again.
+    /// again. [`Controller::evaluate`] then [`Controller::accept`].
     pub fn commit(
         &mut self,
         t: f64,
@@ -552,6 +556,20 @@ impl<N: NominalDynamics> Controller<N> {
         external: &ReferenceSample,
         sample: Sample,
     ) -> Result<ControlOutput, ControlError> {
+        let pending = self.evaluate(t, measured, external, sample)?;
+        self.accept(pending)
+    }
+
+    /// The sample [`Controller::commit`] would accept, evaluated and
+    /// checked (the same refusals) but not accepted: the controller does
+    /// not change. Its [`Pending::output`] is [`Controller::output`]'s.
+    pub fn evaluate(
+        &self,
+        t: f64,
+        measured: &State,
+        external: &ReferenceSample,
+        sample: Sample,
+    ) -> Result<Pending, ControlError> {
         let applied = match &sample {
             Sample::Measured { applied: Some(a) } => a.as_slice(),
             _ => &[],
@@ -572,13 +590,28 @@ impl<N: NominalDynamics> Controller<N> {
                 return Err(ControlError::TimeBeforeCommitted { t, committed: c.t });
             }
         }
-        let c = self.evaluate(t, measured, external, sample);
+        let c = self.compute(t, measured, external, sample);
         if !c.is_finite() {
             return Err(ControlError::NonFiniteResult { t });
         }
-        self.committed = Some(c);
-        self.memo.replace(None);
-        Ok(c.output)
+        Ok(Pending {
+            committed: c,
+            generation: self.generation,
+        })
+    }
+
+    /// Accept a sample [`Controller::evaluate`] gave, and return its
+    /// output: what [`Controller::commit`] of the same inputs does, without
+    /// computing it again. Refuses ([`ControlError::Stale`]) a sample
+    /// evaluated before the controller last changed (a commit or a reset
+    /// since), leaving the controller as it was.
+    pub fn accept(&mut self, pending: Pending) -> Result<ControlOutput, ControlError> {
+        if pending.generation != self.generation {
+            return Err(ControlError::Stale { t: pending.t() });
+        }
+        self.committed = Some(pending.committed);
+        self.generation += 1;
+        Ok(pending.committed.output)
     }
 
     /// The observer's measurement over the step from the committed sample
@@ -603,19 +636,6 @@ impl<N: NominalDynamics> Controller<N> {
     }
 
     /// The whole computation of one sample, without side effects.
-    fn evaluate(&self, t: f64, x: &State, external: &ReferenceSample, sample: Sample) -> Committed {
-        let key = evaluation_key(t, x, external, sample);
-        if let Some((k, c)) = &*self.memo.borrow() {
-            if *k == key {
-                return *c;
-            }
-        }
-        let c = self.compute(t, x, external, sample);
-        self.memo.replace(Some((key, c)));
-        c
-    }
-
-    /// [`Controller::evaluate`] without the memo.
     fn compute(&self, t: f64, x: &State, external: &ReferenceSample, sample: Sample) -> Committed {
         let p = &self.params;
         let (k1, k2) = (p.gains.k1, p.gains.k2);

@@ -30,7 +30,7 @@ pub mod reference;
 
 pub use controller::{
     AlphaDotMode, Committed, ControlError, ControlOutput, Controller, ControllerParams, Gains,
-    OutputLimits, RollYawParams, Sample,
+    OutputLimits, Pending, RollYawParams, Sample,
 };
 pub use filter::{CommandFilterParams, CommandFilterState};
 pub use model::{f1, Nominal4, NominalDynamics};

@@ -270,10 +270,9 @@ fn time_at(start: f64, stop: f64, h: f64, n: usize, k: usize) -> f64 {
 /// The outputs of one component that go into the table, by type.
 struct Recorded {
     real_vrs: Vec<u32>,
-    real_cols: Vec<usize>,
-    /// The first of `real_cols` when they are consecutive: the outputs are
-    /// then read straight into the row.
-    real_first: Option<usize>,
+    /// Their columns: when consecutive, the outputs are read straight into
+    /// the row, else through `real_buf`.
+    real_cols: Columns,
     int_vrs: Vec<u32>,
     int_cols: Vec<usize>,
     bool_vrs: Vec<u32>,
@@ -314,16 +313,14 @@ impl Recorded {
 
     /// Reads the recorded Real outputs into `row` (one fmi2GetReal).
     fn read_real(&mut self, s: &mut Slave, t: f64, row: &mut [f64]) -> Result<(), MasterError> {
-        if let Some(first) = self.real_first {
+        if let Some(first) = self.real_cols.first() {
             let n = self.real_vrs.len();
             return s.get_real(&self.real_vrs, &mut row[first..first + n], t);
         }
         if !self.real_vrs.is_empty() {
             self.real_buf.resize(self.real_vrs.len(), 0.0);
             s.get_real(&self.real_vrs, &mut self.real_buf, t)?;
-            for (&c, &v) in self.real_cols.iter().zip(&self.real_buf) {
-                row[c] = v;
-            }
+            self.real_cols.scatter(&self.real_buf, row);
         }
         Ok(())
     }
@@ -348,11 +345,9 @@ enum Transfer {
     Real {
         from: usize,
         to: usize,
-        /// The row columns of the source outputs.
-        from_cols: Vec<usize>,
-        /// The first of `from_cols` when they are consecutive: the values
-        /// are then set straight from the row.
-        from_first: Option<usize>,
+        /// The row columns of the source outputs: when consecutive, the
+        /// values are set straight from the row, else through `buf`.
+        from_cols: Columns,
         to_vrs: Vec<u32>,
         buf: Vec<f64>,
         /// Some recorded Real output of `to` depends on one of these inputs.
@@ -419,34 +414,74 @@ fn transfers(
             _ => out.push(Transfer::Real {
                 from: a,
                 to: b,
-                from_cols: vec![source_col[j]],
-                from_first: None,
+                from_cols: Columns::of(&[source_col[j]]),
                 to_vrs: vec![l.to_vr],
                 buf: vec![0.0],
                 invalidates: feeds,
             }),
         }
     }
-    for t in &mut out {
-        if let Transfer::Real {
-            from_cols,
-            from_first,
-            ..
-        } = t
-        {
-            *from_first = first_of_consecutive(from_cols);
-        }
-    }
     out
 }
 
-/// The first column of `cols` when they are consecutive (c, c + 1, …).
-fn first_of_consecutive(cols: &[usize]) -> Option<usize> {
-    let first = *cols.first()?;
-    cols.iter()
-        .enumerate()
-        .all(|(i, &c)| c == first + i)
-        .then_some(first)
+/// A list of row columns (value i of a buffer at column `cols[i]`), held
+/// as its runs of consecutive columns: a buffer is moved to or from the
+/// row one slice copy per run, and a list that is one run is read or set
+/// in place in the row ([`Columns::first`]).
+#[derive(Debug, Default, Clone, PartialEq)]
+struct Columns {
+    /// (first column, length) of each run, in buffer order.
+    runs: Vec<(usize, usize)>,
+    /// The number of columns.
+    len: usize,
+}
+
+impl Columns {
+    /// The runs of `cols`.
+    fn of(cols: &[usize]) -> Self {
+        let mut c = Columns::default();
+        for &col in cols {
+            c.push(col);
+        }
+        c
+    }
+
+    /// Appends `col` (it extends the last run when it follows it).
+    fn push(&mut self, col: usize) {
+        match self.runs.last_mut() {
+            Some((first, len)) if *first + *len == col => *len += 1,
+            _ => self.runs.push((col, 1)),
+        }
+        self.len += 1;
+    }
+
+    /// The first column when the columns are consecutive (c, c + 1, …).
+    fn first(&self) -> Option<usize> {
+        match self.runs[..] {
+            [(first, _)] => Some(first),
+            _ => None,
+        }
+    }
+
+    /// `buf[i] = row[col i]`.
+    fn gather(&self, row: &[f64], buf: &mut [f64]) {
+        debug_assert_eq!(buf.len(), self.len);
+        let mut at = 0;
+        for &(col, len) in &self.runs {
+            buf[at..at + len].copy_from_slice(&row[col..col + len]);
+            at += len;
+        }
+    }
+
+    /// `row[col i] = buf[i]`.
+    fn scatter(&self, buf: &[f64], row: &mut [f64]) {
+        debug_assert_eq!(buf.len(), self.len);
+        let mut at = 0;
+        for &(col, len) in &self.runs {
+            row[col..col + len].copy_from_slice(&buf[at..at + len]);
+            at += len;
+        }
+    }
 }
 
 /// What a Gauss–Seidel communication point has read so far.
@@ -474,7 +509,6 @@ impl Transfer {
                 from,
                 to,
                 from_cols,
-                from_first,
                 to_vrs,
                 buf,
                 invalidates,
@@ -483,13 +517,11 @@ impl Transfer {
                     x.recorded[*from].read_real(&mut slaves[*from], t, x.row)?;
                     x.fresh[*from] = true;
                 }
-                if let Some(first) = *from_first {
+                if let Some(first) = from_cols.first() {
                     let values = &x.row[first..first + to_vrs.len()];
                     slaves[*to].set_real(to_vrs, values, t)?;
                 } else {
-                    for (b, &c) in buf.iter_mut().zip(from_cols.iter()) {
-                        *b = x.row[c];
-                    }
+                    from_cols.gather(x.row, buf);
                     slaves[*to].set_real(to_vrs, buf, t)?;
                 }
                 if *invalidates {
@@ -803,8 +835,7 @@ pub fn run(config: &RunConfig) -> Result<RunResult, MasterError> {
     for (ci, s) in slaves.iter().enumerate() {
         let mut r = Recorded {
             real_vrs: Vec::new(),
-            real_cols: Vec::new(),
-            real_first: None,
+            real_cols: Columns::default(),
             int_vrs: Vec::new(),
             int_cols: Vec::new(),
             bool_vrs: Vec::new(),
@@ -816,14 +847,22 @@ pub fn run(config: &RunConfig) -> Result<RunResult, MasterError> {
             if v.causality != Some(Causality::Output) {
                 continue;
             }
-            let (vrs, cols) = match v.var_type {
-                VarType::Real => (&mut r.real_vrs, &mut r.real_cols),
-                VarType::Integer => (&mut r.int_vrs, &mut r.int_cols),
-                VarType::Boolean => (&mut r.bool_vrs, &mut r.bool_cols),
+            let col = columns.len();
+            match v.var_type {
+                VarType::Real => {
+                    r.real_vrs.push(v.value_reference);
+                    r.real_cols.push(col);
+                }
+                VarType::Integer => {
+                    r.int_vrs.push(v.value_reference);
+                    r.int_cols.push(col);
+                }
+                VarType::Boolean => {
+                    r.bool_vrs.push(v.value_reference);
+                    r.bool_cols.push(col);
+                }
                 VarType::String => continue,
-            };
-            vrs.push(v.value_reference);
-            cols.push(columns.len());
+            }
             col_of.insert(
                 Port {
                     component: ci,
@@ -833,7 +872,6 @@ pub fn run(config: &RunConfig) -> Result<RunResult, MasterError> {
             );
             columns.push(format!("{}.{}", s.name, v.name));
         }
-        r.real_first = first_of_consecutive(&r.real_cols);
         recorded.push(r);
     }
     let ncol = columns.len();
@@ -949,15 +987,36 @@ pub fn run(config: &RunConfig) -> Result<RunResult, MasterError> {
 
 #[cfg(test)]
 mod tests {
-    use super::first_of_consecutive;
+    use super::Columns;
 
     #[test]
     fn consecutive_columns_are_found_and_gaps_refused() {
-        assert_eq!(first_of_consecutive(&[4, 5, 6]), Some(4));
-        assert_eq!(first_of_consecutive(&[7]), Some(7));
-        assert_eq!(first_of_consecutive(&[]), None);
-        assert_eq!(first_of_consecutive(&[1, 2, 4]), None);
-        assert_eq!(first_of_consecutive(&[3, 2]), None);
-        assert_eq!(first_of_consecutive(&[2, 2]), None);
+        let first = |cols: &[usize]| Columns::of(cols).first();
+        assert_eq!(first(&[4, 5, 6]), Some(4));
+        assert_eq!(first(&[7]), Some(7));
+        assert_eq!(first(&[]), None);
+        assert_eq!(first(&[1, 2, 4]), None);
+        assert_eq!(first(&[3, 2]), None);
+        assert_eq!(first(&[2, 2]), None);
+    }
+
+    /// Runs are cut where a column does not follow the one before; a
+    /// buffer goes to those columns and comes back from them.
+    #[test]
+    fn columns_scatter_a_buffer_to_their_runs_and_gather_it_back() {
+        let cols = [1, 2, 3, 6, 5, 9, 10];
+        let c = Columns::of(&cols);
+        assert_eq!(c.runs, vec![(1, 3), (6, 1), (5, 1), (9, 2)]);
+        let buf: Vec<f64> = (0..cols.len()).map(|i| i as f64 + 0.5).collect();
+        let mut row = vec![-1.0; 12];
+        c.scatter(&buf, &mut row);
+        for (i, &col) in cols.iter().enumerate() {
+            assert_eq!(row[col], buf[i]);
+        }
+        let untouched = [0, 4, 7, 8, 11];
+        assert!(untouched.iter().all(|&k| row[k] == -1.0));
+        let mut back = vec![0.0; cols.len()];
+        c.gather(&row, &mut back);
+        assert_eq!(back, buf);
     }
 }

@@ -165,8 +165,7 @@ pub(crate) fn check_reals<M>(
                 },
             ) if segment.len > 1 => {
                 let r = segment.range();
-                let within = |&x: &f64| x.is_finite() && x >= *min && x <= *max;
-                if a.settable & state == 0 || !values[r.clone()].iter().all(within) {
+                if a.settable & state == 0 || !all_within(&values[r.clone()], *min, *max) {
                     // The first value of the run its own entry refuses.
                     let refused = r.clone().find(|&j| {
                         !entry(table, vrs[j]).is_some_and(|a| a.accepts_real(state, values[j]))
@@ -256,11 +255,13 @@ pub(crate) fn read_reals<M>(
                 let Some(src) = slice(model).get(from..from + r.len()) else {
                     return Err(Fault::Short(vr));
                 };
-                for (j, (slot, &x)) in out[r].iter_mut().zip(src).enumerate() {
-                    if !x.is_finite() {
-                        return Err(Fault::NonFinite(vr.wrapping_add(j as u32), x));
-                    }
-                    *slot = x;
+                if !copy_finite(&mut out[r], src) {
+                    let (j, &x) = src
+                        .iter()
+                        .enumerate()
+                        .find(|(_, x)| !x.is_finite())
+                        .expect("copy_finite found one");
+                    return Err(Fault::NonFinite(vr.wrapping_add(j as u32), x));
                 }
             }
             _ if vr == 0 && time.is_finite() => out[k] = time,
@@ -269,6 +270,30 @@ pub(crate) fn read_reals<M>(
         }
     }
     Ok(())
+}
+
+/// Whether every value of `xs` is finite and within [`min`, `max`]: in
+/// one pass with no early exit, which the compiler vectorises. A value is
+/// finite and within exactly when it is within [max(min, −MAX), min(max,
+/// MAX)] (MAX the largest finite `f64`): two comparisons, both false for
+/// NaN.
+#[inline(always)]
+fn all_within(xs: &[f64], min: f64, max: f64) -> bool {
+    let (lo, hi) = (min.max(-f64::MAX), max.min(f64::MAX));
+    xs.iter().fold(true, |ok, &x| ok & (x >= lo) & (x <= hi))
+}
+
+/// Copies `src` into `dst` (of the same length); whether every value is
+/// finite. One pass with no early exit, as [`all_within`].
+#[inline(always)]
+fn copy_finite(dst: &mut [f64], src: &[f64]) -> bool {
+    debug_assert_eq!(dst.len(), src.len());
+    let mut finite = true;
+    for (slot, &x) in dst.iter_mut().zip(src) {
+        *slot = x;
+        finite &= x.abs() <= f64::MAX;
+    }
+    finite
 }
 
 /// The table of `M`: entry `vr − 1` for value reference `vr` (0 is `time`,
@@ -518,5 +543,67 @@ mod tests {
             2 * entry <= declaration,
             "{entry} B against {declaration} B"
         );
+    }
+
+    /// The two-comparison form agrees with "finite and min ≤ x ≤ max" on
+    /// the values at and around the bounds, the infinities and NaN, for
+    /// finite and infinite bounds, a value at any position of a run.
+    #[test]
+    fn all_within_is_finite_and_between_the_bounds() {
+        let probes = [
+            f64::NAN,
+            f64::NEG_INFINITY,
+            -f64::MAX,
+            -1.0,
+            -0.0,
+            0.0,
+            0.5,
+            1.0,
+            f64::MAX,
+            f64::INFINITY,
+        ];
+        let bounds = [
+            (f64::NEG_INFINITY, f64::INFINITY),
+            (-1.0, 1.0),
+            (0.0, 0.0),
+            (f64::NEG_INFINITY, 0.5),
+            (-f64::MAX, f64::MAX),
+        ];
+        for (min, max) in bounds {
+            for x in probes {
+                let expected = x.is_finite() && x >= min && x <= max;
+                for at in 0..3 {
+                    let mut run = [0.0; 3];
+                    if min > 0.0 || max < 0.0 {
+                        run = [min; 3];
+                    }
+                    run[at] = x;
+                    assert_eq!(
+                        all_within(&run, min, max),
+                        expected,
+                        "{x} in [{min}, {max}]"
+                    );
+                }
+            }
+        }
+        assert!(all_within(&[], 0.0, 0.0));
+    }
+
+    /// copy_finite copies every value, and reports a non-finite one
+    /// wherever it is.
+    #[test]
+    fn copy_finite_copies_the_run_and_flags_a_non_finite_value() {
+        let src = [1.0, -2.5, 3.0, 1e300];
+        let mut dst = [0.0; 4];
+        assert!(copy_finite(&mut dst, &src));
+        assert_eq!(dst, src);
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            for at in 0..src.len() {
+                let mut s = src;
+                s[at] = bad;
+                assert!(!copy_finite(&mut dst, &s), "{bad} at {at}");
+            }
+        }
+        assert!(copy_finite(&mut [], &[]));
     }
 }

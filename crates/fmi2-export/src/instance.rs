@@ -648,6 +648,9 @@ impl<M: Model> Instance<M> {
                 ulp(t)
             )));
         }
+        if M::OUTPUTS_BEFORE_STEP && self.dirty {
+            self.model.update_outputs(start);
+        }
         self.dirty = true;
         match self.model.do_step(start, end - start, &self.log) {
             Ok(()) => {}

@@ -588,6 +588,14 @@ pub trait Model: Default + Clone + Serialize + DeserializeOwned + Send + 'static
     /// allocate.
     fn update_outputs(&mut self, _t: f64) {}
 
+    /// `true`: [`Model::do_step`] finds the outputs current. The layer then
+    /// also calls [`Model::update_outputs`] before a step when anything
+    /// changed since it last did (as before a get), so a model can accept
+    /// at the step what it computed for its outputs instead of computing
+    /// it again. `false` (the default) saves that call for a model whose
+    /// step does not need it.
+    const OUTPUTS_BEFORE_STEP: bool = false;
+
     /// A tunable parameter changed at the communication point `t` and the
     /// new values passed [`Model::validate`]: rebuild data derived from
     /// parameters and recompute the outputs they change, so that an output

@@ -26,8 +26,8 @@ use fmi2_export::{
 use nalgebra::Vector6;
 use serde::{Deserialize, Serialize};
 use uaav::control::{
-    AlphaDotMode, ControlOutput, Controller, ControllerParams, EstimateLevel, ObserverOrder,
-    ReferenceMode, ReferenceSample, Sample,
+    AlphaDotMode, ControlError, ControlOutput, Controller, ControllerParams, EstimateLevel,
+    ObserverOrder, Pending, ReferenceMode, ReferenceSample, Sample,
 };
 use uaav::physics::params::ParamError;
 use uaav::physics::plant::State;
@@ -64,6 +64,12 @@ pub struct UaavController {
     fallback_logged: bool,
     /// The outputs at the current communication point.
     out: ControlOutput,
+    /// The checked sample `out` was computed from, for fmi2DoStep to accept
+    /// (the layer brings the outputs up to date before a step:
+    /// [`Model::OUTPUTS_BEFORE_STEP`]); `None` when it was refused, before
+    /// initialization, and in a deserialized state.
+    #[serde(skip)]
+    pending: Option<Pending>,
 }
 
 impl Default for UaavController {
@@ -90,6 +96,7 @@ impl Default for UaavController {
             applied_set: 0,
             fallback_logged: false,
             out: ControlOutput::default(),
+            pending: None,
         }
     }
 }
@@ -175,6 +182,9 @@ impl Model for UaavController {
         &INFO
     }
 
+    /// fmi2DoStep accepts the sample update_outputs evaluated.
+    const OUTPUTS_BEFORE_STEP: bool = true;
+
     fn validate(&self) -> Result<(), ModelError> {
         self.params.validate().map_err(model_error)
     }
@@ -204,9 +214,20 @@ impl Model for UaavController {
             .as_mut()
             .ok_or_else(|| ModelError::new("fmi2DoStep before initialization"))?;
         // The sample at t (the inputs held at this communication point) is
-        // accepted; the outputs are re-evaluated at t + h by update_outputs.
-        c.commit(t, &self.measured, &self.external, sample)
-            .map_err(|e| ModelError::new(format!("sample at t = {t} refused: {e}")))?;
+        // accepted: the one the outputs were computed from, which the layer
+        // brought up to date for this step; evaluated again only when there
+        // is none of this time or it is stale (neither happens in a step
+        // the layer calls), or to tell why the inputs are refused. The
+        // outputs are re-evaluated at t + h by update_outputs.
+        let commit = |c: &mut Controller| c.commit(t, &self.measured, &self.external, sample);
+        let accepted = match self.pending.take().filter(|p| p.t() == t) {
+            Some(p) => match c.accept(p) {
+                Err(ControlError::Stale { .. }) => commit(c),
+                accepted => accepted,
+            },
+            None => commit(c),
+        };
+        accepted.map_err(|e| ModelError::new(format!("sample at t = {t} refused: {e}")))?;
         self.state_fresh = false;
         self.applied_set = 0;
         Ok(())
@@ -214,8 +235,17 @@ impl Model for UaavController {
 
     fn update_outputs(&mut self, t: f64) {
         let sample = self.sample();
+        self.pending = None;
         match &self.controller {
-            Some(c) => self.out = c.output(t, &self.measured, &self.external, sample),
+            Some(c) => match c.evaluate(t, &self.measured, &self.external, sample) {
+                Ok(p) => {
+                    self.out = *p.output();
+                    self.pending = Some(p);
+                }
+                // Inputs the commit refuses: shown as they are, and
+                // refused at fmi2DoStep.
+                Err(_) => self.out = c.output(t, &self.measured, &self.external, sample),
+            },
             None => {
                 // InitializationMode: the outputs of the start values.
                 if let Ok(c) = Controller::new(self.params.clone()) {

@@ -100,6 +100,72 @@ fn tau_is_the_control_for_the_inputs_just_set_and_moves_on_after_a_step() {
     }
 }
 
+/// fmi2DoStep commits the inputs held at the step, whatever came between
+/// the sets and the step: no get (a Jacobi master), a get then an input
+/// set after it, a get of the last inputs (Gauss–Seidel), a state set
+/// twice around a get. After each step the held outputs, τ and d̂, are
+/// the library's for the sample committed with the last inputs set.
+#[test]
+fn a_step_commits_the_inputs_last_set_whatever_was_read_between() {
+    let mut s = FMU.started("commit");
+    let mut lib = Controller::new(ControllerParams::default()).expect("controller");
+    let ext = ReferenceSample::default();
+    let estimate: Vec<u32> = ["X", "Y", "Z", "M"]
+        .iter()
+        .map(|c| FMU.vr(&format!("disturbanceEstimate.{c}")))
+        .collect();
+    let mut t = 0.0;
+    let mut applied = Vector6::zeros();
+    for k in 0..40 {
+        let x = measured(k);
+        let set = |s: &mut Slave<'_>, x: &State, applied: &Vector6<f64>| {
+            assert_eq!(s.set_real(&FMU.vrs(&STATE), x.as_slice()), OK);
+            assert_eq!(s.set_real(&FMU.vrs(&APPLIED_TAU), applied.as_slice()), OK);
+        };
+        let (x, applied_now) = match k % 4 {
+            0 => {
+                set(&mut s, &x, &applied);
+                (x, applied)
+            }
+            1 => {
+                set(&mut s, &x, &applied);
+                let _ = tau(&mut s);
+                let later = applied * 0.5;
+                assert_eq!(s.set_real(&FMU.vrs(&APPLIED_TAU), later.as_slice()), OK);
+                (x, later)
+            }
+            2 => {
+                set(&mut s, &x, &applied);
+                let _ = tau(&mut s);
+                (x, applied)
+            }
+            _ => {
+                let _ = tau(&mut s);
+                set(&mut s, &measured(k + 100), &applied);
+                let _ = tau(&mut s);
+                assert_eq!(s.set_real(&FMU.vrs(&STATE), x.as_slice()), OK);
+                (x, applied)
+            }
+        };
+        assert_eq!(s.do_step(t, H), OK, "step {k}");
+        let sample = Sample::Measured {
+            applied: Some(applied_now),
+        };
+        let committed = lib.commit(t, &x, &ext, sample).expect("commit");
+        let held = lib.output(t + H, &x, &ext, Sample::Held);
+        assert_eq!(tau(&mut s).as_slice(), held.tau.as_slice(), "step {k}");
+        let mut d = [0.0; 4];
+        assert_eq!(s.get_real(&estimate, &mut d), OK);
+        assert_eq!(
+            d.as_slice(),
+            held.disturbance_estimate.as_slice(),
+            "step {k}"
+        );
+        applied = committed.tau * 0.9;
+        t += H;
+    }
+}
+
 /// FMI 2.0 CS time semantics: one fmi2DoStep(0, 0.05) and no input set in
 /// between, and the controller's reference is eq 31 at t = 0.05 (and the
 /// error is the held state against it).
