@@ -16,10 +16,12 @@
 //! - the closed loop of the package through the master ([`crate::master::run`],
 //!   its communication loop alone) and the same loop called directly in Rust,
 //!   the monolithic floor: [`Plant`] and [`Controller`] in the order of a
-//!   Gauss–Seidel master, stepping over the master's t_{k+1} − t_k (the two
-//!   loops compute the same numbers bit for bit), each step's row stored;
-//!   each three times, alternating, the round's figure of each the median
-//!   of its three ([`LOOP_PAIRS`]);
+//!   Gauss–Seidel master, stepping over the master's t_{k+1} − t_k, each
+//!   point's row of all the package's outputs stored (the two loops
+//!   compute the same table bit for bit: checked on the first round,
+//!   [`BenchError::Floor`]);
+//!   each nine times, alternating, the round's figure of each the median
+//!   of its nine ([`LOOP_PAIRS`]);
 //! - the whole `uaav run` process against the whole process of the
 //!   monolithic example (`examples/closed_loop`, results written to a file);
 //! - when a Python with fmpy is found: the loop driven from fmpy (the batch
@@ -39,6 +41,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
 
+use nalgebra::Vector6;
 use serde::Serialize;
 
 use crate::control::{Controller, ControllerParams, ReferenceSample, Sample};
@@ -46,7 +49,7 @@ use crate::interface::{APPLIED_TAU, STATE};
 use crate::master::fmu::Slave;
 use crate::master::ssp::Ssp;
 use crate::master::{self, MasterError, RunConfig, Scheme};
-use crate::physics::{Plant, PlantParams};
+use crate::physics::{Diagnosis, Plant, PlantParams};
 
 /// Communication step of the per-FMU measurements (s).
 const H: f64 = 1e-3;
@@ -56,9 +59,10 @@ const TAU: [f64; 6] = [200.0, 0.0, 30.0, 0.0, -100.0, 0.0];
 const PYTHONFMU_STOP: f64 = 0.1;
 /// How many times a round runs the FMI loop and the monolithic floor
 /// (alternating): one run of either, about 25 ms, can be stretched by a few
-/// per cent by whatever else the machine does; the median of three is not,
-/// unless two of them are.
-const LOOP_PAIRS: usize = 3;
+/// per cent by whatever else the machine does; the median of nine is not,
+/// unless five of them are (with three, five rounds' medians of the ratio
+/// moved by ±2 % between runs of one build; with nine, by ±1 %).
+const LOOP_PAIRS: usize = 9;
 
 /// The disturbance configurations of the plant measurement: name and the
 /// values of `synthetic.enabled`, `wind.enabled`, `waves.enabled`.
@@ -193,6 +197,15 @@ pub enum BenchError {
     /// The monolithic loop failed.
     #[error("the monolithic loop: {0}")]
     Monolithic(String),
+    /// The monolithic loop's table is not the master's: the ratio would
+    /// not compare the same computation (a package other than the shipped
+    /// closed loop in its default scenario).
+    #[error(
+        "the monolithic floor computes the shipped closed loop in its default scenario, and \
+         this package's results differ from it ({0}): fmi_overhead_ratio would compare \
+         different computations"
+    )]
+    Floor(String),
     /// A child process could not run or failed.
     #[error("{what}: {reason}")]
     Process {
@@ -296,18 +309,93 @@ fn monolithic(e: impl std::fmt::Display) -> BenchError {
     BenchError::Monolithic(e.to_string())
 }
 
+/// The columns of the monolithic floor's table: every output of the
+/// shipped package's two components, named and ordered as the master's
+/// table of that package names and orders them (the plant's outputs, then
+/// the controller's, each in the order of its modelDescription).
+pub fn monolithic_columns() -> Vec<String> {
+    let axes = ["X", "Y", "Z", "K", "M", "N"];
+    let mut c = vec!["time".to_string()];
+    let mut plant = |name: &str| c.push(format!("plant.{name}"));
+    STATE.iter().for_each(|n| plant(n));
+    ["height", "immersion", "phase"]
+        .iter()
+        .for_each(|n| plant(n));
+    axes.iter().for_each(|a| plant(&format!("disturbance.{a}")));
+    plant("waveElevation");
+    APPLIED_TAU.iter().for_each(|n| plant(n));
+    let mut controller = |name: &str| c.push(format!("controller.{name}"));
+    crate::interface::TAU.iter().for_each(|n| controller(n));
+    for a in ["X", "Y", "Z", "M"] {
+        controller(&format!("disturbanceEstimate.{a}"));
+    }
+    for group in ["reference", "error"] {
+        for a in ["x", "y", "z", "theta"] {
+            controller(&format!("{group}.{a}"));
+        }
+    }
+    controller("lyapunov");
+    c
+}
+
+/// Width of a row of the floor's table ([`monolithic_columns`]).
+const FLOOR_COLUMNS: usize = 48;
+
 /// The monolithic floor: `n` steps of `h` of the default closed loop in
-/// Rust, no FMI, each step's state, τ and disturbance stored as the master
-/// stores its outputs. Returns the loop's time (s).
+/// Rust, no FMI, each point's row of outputs ([`monolithic_columns`])
+/// stored as the master stores its table. Returns the loop's time (s).
 pub fn monolithic_loop_s(n: usize, h: f64) -> Result<f64, BenchError> {
-    let plant = Plant::new(PlantParams::default()).map_err(monolithic)?;
-    let mut ctrl = Controller::new(ControllerParams::default()).map_err(monolithic)?;
-    let mut rows: Vec<f64> = Vec::with_capacity((n + 1) * 25);
-    let t0 = Instant::now();
-    monolithic_loop(&plant, &mut ctrl, n, h, &mut rows)?;
-    let s = t0.elapsed().as_secs_f64();
+    let (s, rows) = monolithic_run(n, h)?;
     std::hint::black_box(&rows);
     Ok(s)
+}
+
+/// The floor's loop time (s) and its table (row-major, [`monolithic_columns`]).
+fn monolithic_run(n: usize, h: f64) -> Result<(f64, Vec<f64>), BenchError> {
+    let plant = Plant::new(PlantParams::default()).map_err(monolithic)?;
+    let mut ctrl = Controller::new(ControllerParams::default()).map_err(monolithic)?;
+    let mut rows: Vec<f64> = Vec::with_capacity((n + 1) * FLOOR_COLUMNS);
+    let t0 = Instant::now();
+    monolithic_loop(&plant, &mut ctrl, n, h, &mut rows)?;
+    Ok((t0.elapsed().as_secs_f64(), rows))
+}
+
+/// Checks that the master's table `r` of the package is the floor's
+/// bit for bit: the same columns, every row equal.
+fn check_floor(r: &master::RunResult) -> Result<(), BenchError> {
+    let columns = monolithic_columns();
+    if r.columns != columns {
+        return Err(BenchError::Floor(format!(
+            "its {} columns are not the floor's {} ({})",
+            r.columns.len(),
+            columns.len(),
+            columns.join(", ")
+        )));
+    }
+    let (_, rows) = monolithic_run(r.steps, r.step)?;
+    let differs = r
+        .data
+        .iter()
+        .zip(&rows)
+        .position(|(a, b)| a.to_bits() != b.to_bits());
+    if let Some(i) = differs {
+        let (k, j) = (i / FLOOR_COLUMNS, i % FLOOR_COLUMNS);
+        return Err(BenchError::Floor(format!(
+            "{} at t = {}: {:e} through the FMUs, {:e} in the floor",
+            columns[j],
+            rows[k * FLOOR_COLUMNS],
+            r.data[i],
+            rows[i]
+        )));
+    }
+    if r.data.len() != rows.len() {
+        return Err(BenchError::Floor(format!(
+            "{} values against the floor's {}",
+            r.data.len(),
+            rows.len()
+        )));
+    }
+    Ok(())
 }
 
 /// The loop of [`monolithic_loop_s`], from the plant's initial state. Kept
@@ -323,19 +411,28 @@ fn monolithic_loop(
 ) -> Result<(), BenchError> {
     let ext = ReferenceSample::default();
     let mut x = plant.initial_state();
-    // The disturbance at the current point: evaluated at the start, then
-    // what each step reports of its end, as the plant FMU does.
-    let mut disturbance = None;
+    // The diagnosis at the current point: evaluated at the start, then
+    // what each step reports of its end, as the plant FMU does; the τ the
+    // plant held over the step that ended there (zero at the start).
+    let mut diagnosis = None;
+    let mut applied = Vector6::zeros();
     for k in 0..=n {
         let t = k as f64 * h;
         let c = ctrl
             .commit(t, &x, &ext, Sample::GAUSS_SEIDEL)
             .map_err(monolithic)?;
-        let d = disturbance.unwrap_or_else(|| plant.evaluate(t, &x, &c.tau).disturbance);
+        let d = diagnosis.unwrap_or_else(|| Diagnosis::from(&plant.evaluate(t, &x, &c.tau)));
         rows.push(t);
         rows.extend(x.iter());
+        rows.extend([-x[2], d.immersion, f64::from(d.phase as i32)]);
+        rows.extend(d.disturbance.iter());
+        rows.push(d.wave_elevation);
+        rows.extend(applied.iter());
         rows.extend(c.tau.iter());
-        rows.extend(d.iter());
+        rows.extend(c.disturbance_estimate.iter());
+        rows.extend(c.reference.iter());
+        rows.extend(c.error.iter());
+        rows.push(c.lyapunov);
         if k < n {
             // Over [t_k, t_k+1] of the grid, as the master steps (its
             // step size is t_k+1 − t_k, not h: the two differ in the last bit).
@@ -343,7 +440,8 @@ fn monolithic_loop(
             let (_, end) = plant
                 .integrate_diagnosed(t, dt, &mut x, &c.tau)
                 .map_err(monolithic)?;
-            disturbance = Some(end.disturbance);
+            diagnosis = Some(end);
+            applied = c.tau;
         }
     }
     Ok(())
@@ -477,6 +575,9 @@ pub fn bench(config: &BenchConfig) -> Result<Report, BenchError> {
             run.scheme = Scheme::GaussSeidel;
             run.progress = false;
             let result = master::run(&run)?;
+            if loop_steps == 0 {
+                check_floor(&result)?;
+            }
             mono_times.push(monolithic_loop_s(result.steps, result.step)?);
             fmi_times.push(result.loop_time_s);
             loop_steps = result.steps;
@@ -708,5 +809,58 @@ mod tests {
     fn the_monolithic_loop_runs_the_default_scenario() {
         let s = monolithic_loop_s(100, 1e-3).expect("loop");
         assert!(s > 0.0 && s < 5.0, "{s}");
+    }
+
+    /// A table as the master would return it.
+    fn table(columns: Vec<String>, data: Vec<f64>, steps: usize) -> master::RunResult {
+        master::RunResult {
+            columns,
+            data,
+            scheme: Scheme::GaussSeidel,
+            start: 0.0,
+            stop: steps as f64 * 1e-3,
+            step: 1e-3,
+            steps,
+            components: Vec::new(),
+            connection_order: Vec::new(),
+            warnings: Vec::new(),
+            wall_time_s: 0.0,
+            loop_time_s: 0.0,
+            load_time_s: 0.0,
+        }
+    }
+
+    /// The floor's rows are as wide as its columns, which are unique; the
+    /// check accepts the floor's own table and refuses one value changed in
+    /// its last bit (naming the column and time), other columns and a
+    /// shorter table.
+    #[test]
+    fn the_floor_check_accepts_its_own_table_and_refuses_any_difference() {
+        let columns = monolithic_columns();
+        assert_eq!(columns.len(), FLOOR_COLUMNS);
+        let unique: std::collections::BTreeSet<_> = columns.iter().collect();
+        assert_eq!(unique.len(), columns.len());
+        let steps = 20;
+        let (_, rows) = monolithic_run(steps, 1e-3).expect("floor");
+        assert_eq!(rows.len(), (steps + 1) * FLOOR_COLUMNS);
+        check_floor(&table(columns.clone(), rows.clone(), steps)).expect("its own table");
+
+        let mut changed = rows.clone();
+        let at = 7 * FLOOR_COLUMNS + 47;
+        changed[at] = f64::from_bits(changed[at].to_bits() ^ 1);
+        let e = check_floor(&table(columns.clone(), changed, steps)).unwrap_err();
+        assert!(
+            e.to_string().contains("controller.lyapunov at t = 0.007"),
+            "{e}"
+        );
+
+        let mut renamed = columns.clone();
+        renamed[3] = "plant.eta.q".into();
+        let e = check_floor(&table(renamed, rows.clone(), steps)).unwrap_err();
+        assert!(e.to_string().contains("columns are not the floor's"), "{e}");
+
+        let short = rows[..rows.len() - FLOOR_COLUMNS].to_vec();
+        let e = check_floor(&table(columns, short, steps)).unwrap_err();
+        assert!(e.to_string().contains("values against the floor's"), "{e}");
     }
 }
