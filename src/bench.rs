@@ -23,7 +23,9 @@
 //!   each nine times, alternating, the round's figure of each the median
 //!   of its nine ([`LOOP_PAIRS`]);
 //! - the whole `uaav run` process against the whole process of the
-//!   monolithic example (`examples/closed_loop`, results written to a file);
+//!   monolithic example (`examples/closed_loop`, results written to a file),
+//!   each three times, alternating, the medians of the three
+//!   ([`PROCESS_PAIRS`]);
 //! - when a Python with fmpy is found: the loop driven from fmpy (the batch
 //!   tool's loop, in its own process; its loop time alone);
 //! - when a pythonfmu plant is found: the loop with it in place of UaavPlant
@@ -63,6 +65,10 @@ const PYTHONFMU_STOP: f64 = 0.1;
 /// unless five of them are (with three, five rounds' medians of the ratio
 /// moved by ±2 % between runs of one build; with nine, by ±1 %).
 const LOOP_PAIRS: usize = 9;
+/// How many times a round runs the `uaav run` process and the monolithic
+/// example's (alternating), for the same reason: one process of about
+/// 45 ms was now and then stretched by half (round ratios up to 1.97).
+const PROCESS_PAIRS: usize = 3;
 
 /// The disturbance configurations of the plant measurement: name and the
 /// values of `synthetic.enabled`, `wind.enabled`, `waves.enabled`.
@@ -591,21 +597,25 @@ pub fn bench(config: &BenchConfig) -> Result<Report, BenchError> {
         if let Some(example) = &config.monolithic_example {
             let exe = std::env::current_exe()?;
             let out = tmp.0.join("run");
-            let a = process_s(
-                "uaav run",
-                Command::new(&exe)
-                    .arg("run")
-                    .arg(&config.ssp)
-                    .arg("--out")
-                    .arg(&out)
-                    .arg("--quiet"),
-            )?;
-            let b = process_s(
-                &example.display().to_string(),
-                Command::new(example)
-                    .arg("--out")
-                    .arg(tmp.0.join("monolithic.csv")),
-            )?;
+            let (mut a, mut b) = (Vec::new(), Vec::new());
+            for _ in 0..PROCESS_PAIRS {
+                a.push(process_s(
+                    "uaav run",
+                    Command::new(&exe)
+                        .arg("run")
+                        .arg(&config.ssp)
+                        .arg("--out")
+                        .arg(&out)
+                        .arg("--quiet"),
+                )?);
+                b.push(process_s(
+                    &example.display().to_string(),
+                    Command::new(example)
+                        .arg("--out")
+                        .arg(tmp.0.join("monolithic.csv")),
+                )?);
+            }
+            let (a, b) = (Stat::of(&a).median, Stat::of(&b).median);
             run_proc.push(a);
             mono_proc.push(b);
             whole.push(a / b);
