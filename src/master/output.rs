@@ -160,19 +160,31 @@ impl Digits {
 
 /// The CSV text of the results table (header line, then one line per row).
 pub fn results_csv(r: &RunResult) -> String {
-    let mut s = String::with_capacity(16 * r.data.len() + 64 * r.columns.len());
-    s.push_str(&r.columns.join(","));
-    s.push('\n');
+    let mut out = Vec::with_capacity(16 * r.data.len() + 64 * r.columns.len());
+    write_results_csv(r, &mut out).expect("writing to memory does not fail");
+    String::from_utf8(out).expect("the table's text is ASCII")
+}
+
+/// Writes the CSV text of [`results_csv`] to `w` a line at a time, so that
+/// writing a file needs no buffer the size of the file (a 2 MB table would
+/// be 500 fresh pages of memory, each a page fault, for a process that
+/// lasts 45 ms).
+pub fn write_results_csv(r: &RunResult, w: &mut impl std::io::Write) -> std::io::Result<()> {
+    let mut line = r.columns.join(",");
+    line.push('\n');
+    w.write_all(line.as_bytes())?;
     for k in 0..r.rows() {
+        line.clear();
         for (j, v) in r.row(k).iter().enumerate() {
             if j > 0 {
-                s.push(',');
+                line.push(',');
             }
-            write_number(&mut s, *v);
+            write_number(&mut line, *v);
         }
-        s.push('\n');
+        line.push('\n');
+        w.write_all(line.as_bytes())?;
     }
-    s
+    Ok(())
 }
 
 /// The summary of a run as JSON.
@@ -216,7 +228,11 @@ pub fn write(r: &RunResult, ssp: &Path, dir: &Path) -> Result<(), MasterError> {
     };
     std::fs::create_dir_all(dir).map_err(|e| io(dir, e))?;
     let csv = dir.join("results.csv");
-    std::fs::write(&csv, results_csv(r)).map_err(|e| io(&csv, e))?;
+    let file = std::fs::File::create(&csv).map_err(|e| io(&csv, e))?;
+    let mut w = std::io::BufWriter::with_capacity(1 << 16, file);
+    write_results_csv(r, &mut w)
+        .and_then(|()| std::io::Write::flush(&mut w))
+        .map_err(|e| io(&csv, e))?;
     let summary = dir.join("summary.json");
     let text = serde_json::to_string_pretty(&summary_json(r, ssp)).map_err(MasterError::Json)?;
     std::fs::write(&summary, text + "\n").map_err(|e| io(&summary, e))?;

@@ -87,3 +87,16 @@ def test_the_cost_ratios_readme_states_hold_within_a_factor_2(report, label):
 
 def test_the_speedup_over_pythonfmu_readme_states_holds_within_a_factor_2(report):
     assert report["speedup_vs_pythonfmu"]["median"] >= readme_number("speedup_vs_pythonfmu") / 2
+
+
+def test_a_run_touches_no_more_fresh_memory_than_readme_states_within_a_factor_2(tmp_path):
+    # Minor page faults of one `uaav run` of the shipped package: each fresh page a process
+    # touches is one, and on a loaded host a fault can cost 10 µs (README "Performance").
+    import resource
+    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_minflt
+    p = subprocess.run([str(UAAV), "run", str(FMU_DIR / "UaavClosedLoop.ssp"), "--out",
+                        str(tmp_path / "run"), "--quiet"], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    faults = resource.getrusage(resource.RUSAGE_CHILDREN).ru_minflt - before
+    print(f"uaav run: {faults} minor page faults")
+    assert faults <= 2 * readme_number("uaav_run_minor_faults"), faults

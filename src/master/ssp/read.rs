@@ -6,7 +6,7 @@
 //! [`crate::master::graph`]).
 
 use std::collections::BTreeMap;
-use std::io::{Cursor, Read};
+use std::io::{Cursor, Read, Seek};
 use std::path::Path;
 
 use zip::ZipArchive;
@@ -20,15 +20,22 @@ use crate::master::model::VarType;
 
 impl Ssp {
     /// Reads the package at `path`.
+    /// The archive is read from the file as its entries are (no copy of
+    /// the whole file in memory beside the entries).
     pub fn read(path: &Path) -> Result<Self, SspError> {
-        let bytes = std::fs::read(path)
+        let file = std::fs::File::open(path)
             .map_err(|e| SspError::Archive(format!("{}: {e}", path.display())))?;
-        Self::from_bytes(&bytes)
+        Self::from_reader(std::io::BufReader::new(file))
     }
 
     /// Reads a package from memory.
     pub fn from_bytes(bytes: &[u8]) -> Result<Self, SspError> {
-        let mut zip = ZipArchive::new(Cursor::new(bytes)).map_err(archive_err)?;
+        Self::from_reader(Cursor::new(bytes))
+    }
+
+    /// Reads a package from `reader`.
+    fn from_reader(reader: impl Read + Seek) -> Result<Self, SspError> {
+        let mut zip = ZipArchive::new(reader).map_err(archive_err)?;
         let mut files = BTreeMap::new();
         let mut ssd = None;
         for i in 0..zip.len() {
