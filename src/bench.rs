@@ -360,7 +360,9 @@ pub fn monolithic_loop_s(n: usize, h: f64) -> Result<f64, BenchError> {
 fn monolithic_run(n: usize, h: f64) -> Result<(f64, Vec<f64>), BenchError> {
     let plant = Plant::new(PlantParams::default()).map_err(monolithic)?;
     let mut ctrl = Controller::new(ControllerParams::default()).map_err(monolithic)?;
-    let mut rows: Vec<f64> = Vec::with_capacity((n + 1) * FLOOR_COLUMNS);
+    // The table as the master keeps it: zeroed memory, every row written
+    // in the loop.
+    let mut rows = vec![0.0; (n + 1) * FLOOR_COLUMNS];
     let t0 = Instant::now();
     monolithic_loop(&plant, &mut ctrl, n, h, &mut rows)?;
     Ok((t0.elapsed().as_secs_f64(), rows))
@@ -413,7 +415,7 @@ fn monolithic_loop(
     ctrl: &mut Controller,
     n: usize,
     h: f64,
-    rows: &mut Vec<f64>,
+    rows: &mut [f64],
 ) -> Result<(), BenchError> {
     let ext = ReferenceSample::default();
     let mut x = plant.initial_state();
@@ -422,23 +424,29 @@ fn monolithic_loop(
     // plant held over the step that ended there (zero at the start).
     let mut diagnosis = None;
     let mut applied = Vector6::zeros();
-    for k in 0..=n {
+    for (k, row) in rows.chunks_exact_mut(FLOOR_COLUMNS).enumerate().take(n + 1) {
         let t = k as f64 * h;
         let c = ctrl
             .commit(t, &x, &ext, Sample::GAUSS_SEIDEL)
             .map_err(monolithic)?;
         let d = diagnosis.unwrap_or_else(|| Diagnosis::from(&plant.evaluate(t, &x, &c.tau)));
-        rows.push(t);
-        rows.extend(x.iter());
-        rows.extend([-x[2], d.immersion, f64::from(d.phase as i32)]);
-        rows.extend(d.disturbance.iter());
-        rows.push(d.wave_elevation);
-        rows.extend(applied.iter());
-        rows.extend(c.tau.iter());
-        rows.extend(c.disturbance_estimate.iter());
-        rows.extend(c.reference.iter());
-        rows.extend(c.error.iter());
-        rows.push(c.lyapunov);
+        let mut at = 0;
+        let mut put = |values: &[f64]| {
+            row[at..at + values.len()].copy_from_slice(values);
+            at += values.len();
+        };
+        put(&[t]);
+        put(x.as_slice());
+        put(&[-x[2], d.immersion, f64::from(d.phase as i32)]);
+        put(d.disturbance.as_slice());
+        put(&[d.wave_elevation]);
+        put(applied.as_slice());
+        put(c.tau.as_slice());
+        put(c.disturbance_estimate.as_slice());
+        put(c.reference.as_slice());
+        put(c.error.as_slice());
+        put(&[c.lyapunov]);
+        debug_assert_eq!(at, FLOOR_COLUMNS);
         if k < n {
             // Over [t_k, t_k+1] of the grid, as the master steps (its
             // step size is t_k+1 − t_k, not h: the two differ in the last bit).

@@ -113,7 +113,7 @@ fn evaluate_then_accept_is_a_commit_and_a_stale_sample_is_refused() {
             assert_eq!(two_part.committed().copied(), before, "evaluate changed it");
             assert_eq!(*pending.output(), two_part.output(t, &x, &ext, sample));
             assert_eq!(pending.t(), t);
-            let a = two_part.accept(pending).unwrap();
+            let a = two_part.accept(&pending).unwrap();
             let b = alone.commit(t, &x, &ext, sample).unwrap();
             assert_eq!(a, b, "{order:?}, step {k}");
             assert_eq!(
@@ -122,7 +122,7 @@ fn evaluate_then_accept_is_a_commit_and_a_stale_sample_is_refused() {
                 "{order:?}, step {k}"
             );
             // The same pending sample again: the commit made it stale.
-            let err = two_part.accept(pending).unwrap_err();
+            let err = two_part.accept(&pending).unwrap_err();
             assert!(
                 matches!(err, ControlError::Stale { t: at } if at == t),
                 "{err}"
@@ -133,7 +133,7 @@ fn evaluate_then_accept_is_a_commit_and_a_stale_sample_is_refused() {
         let pending = two_part.evaluate(0.3, &x, &ext, GS).unwrap();
         two_part.reset();
         assert!(matches!(
-            two_part.accept(pending),
+            two_part.accept(&pending),
             Err(ControlError::Stale { .. })
         ));
         assert_eq!(two_part.committed(), None);

@@ -557,7 +557,7 @@ impl<N: NominalDynamics> Controller<N> {
         sample: Sample,
     ) -> Result<ControlOutput, ControlError> {
         let pending = self.evaluate(t, measured, external, sample)?;
-        self.accept(pending)
+        self.accept(&pending)
     }
 
     /// The sample [`Controller::commit`] would accept, evaluated and
@@ -605,7 +605,7 @@ impl<N: NominalDynamics> Controller<N> {
     /// computing it again. Refuses ([`ControlError::Stale`]) a sample
     /// evaluated before the controller last changed (a commit or a reset
     /// since), leaving the controller as it was.
-    pub fn accept(&mut self, pending: Pending) -> Result<ControlOutput, ControlError> {
+    pub fn accept(&mut self, pending: &Pending) -> Result<ControlOutput, ControlError> {
         if pending.generation != self.generation {
             return Err(ControlError::Stale { t: pending.t() });
         }

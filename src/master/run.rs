@@ -606,23 +606,24 @@ struct Wiring<'a> {
 }
 
 impl Wiring<'_> {
-    /// The communication loop: at every point of `grid` the exchange, the
-    /// row appended to `data`, then (but at the last point) one fmi2DoStep
-    /// of every component. Kept out of line: it is what `loop_time_s`
+    /// The communication loop: at every point k of `grid` the exchange
+    /// into row k of `data` (`ncol` values a row, `n` + 1 rows; every value
+    /// of a row is written at its point), then (but at the last point) one
+    /// fmi2DoStep of every component. Kept out of line: it is what `loop_time_s`
     /// times, and a profile (tools/instructions) counts it by this name.
     #[inline(never)]
     fn communicate(
         &mut self,
         slaves: &mut [Slave],
         grid: Grid,
-        row: &mut [f64],
-        data: &mut Vec<f64>,
+        data: &mut [f64],
+        ncol: usize,
         bar: Option<&indicatif::ProgressBar>,
     ) -> Result<(), MasterError> {
         let Grid { start, stop, h, n } = grid;
         let links = self.links;
         let source_col = self.source_col;
-        for k in 0..=n {
+        for (k, row) in data.chunks_exact_mut(ncol).enumerate().take(n + 1) {
             let t = time_at(start, stop, h, n, k);
             row[0] = t;
             match self.scheme {
@@ -659,7 +660,6 @@ impl Wiring<'_> {
                     }
                 }
             }
-            data.extend_from_slice(row);
             if k < n {
                 let dt = time_at(start, stop, h, n, k + 1) - t;
                 for s in slaves.iter_mut() {
@@ -875,8 +875,9 @@ pub fn run(config: &RunConfig) -> Result<RunResult, MasterError> {
         recorded.push(r);
     }
     let ncol = columns.len();
-    let mut data = Vec::with_capacity(ncol * (n + 1));
-    let mut row = vec![0.0; ncol];
+    // The table, every row written in the loop (zeroed memory: no pass
+    // over it before the loop).
+    let mut data = vec![0.0; ncol * (n + 1)];
 
     let bar = (config.progress && std::io::stderr().is_terminal()).then(|| {
         let pb = indicatif::ProgressBar::new(n as u64);
@@ -947,7 +948,7 @@ pub fn run(config: &RunConfig) -> Result<RunResult, MasterError> {
     };
     let grid = Grid { start, stop, h, n };
     let loop_started = Instant::now();
-    wiring.communicate(&mut slaves, grid, &mut row, &mut data, bar.as_ref())?;
+    wiring.communicate(&mut slaves, grid, &mut data, ncol, bar.as_ref())?;
     if let Some(pb) = bar {
         pb.finish_and_clear();
     }

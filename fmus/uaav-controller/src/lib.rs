@@ -220,13 +220,14 @@ impl Model for UaavController {
         // the layer calls), or to tell why the inputs are refused. The
         // outputs are re-evaluated at t + h by update_outputs.
         let commit = |c: &mut Controller| c.commit(t, &self.measured, &self.external, sample);
-        let accepted = match self.pending.take().filter(|p| p.t() == t) {
+        let accepted = match self.pending.as_ref().filter(|p| p.t() == t) {
             Some(p) => match c.accept(p) {
                 Err(ControlError::Stale { .. }) => commit(c),
                 accepted => accepted,
             },
             None => commit(c),
         };
+        self.pending = None;
         accepted.map_err(|e| ModelError::new(format!("sample at t = {t} refused: {e}")))?;
         self.state_fresh = false;
         self.applied_set = 0;
