@@ -604,7 +604,9 @@ impl<N: NominalDynamics> Controller<N> {
     /// output: what [`Controller::commit`] of the same inputs does, without
     /// computing it again. Refuses ([`ControlError::Stale`]) a sample
     /// evaluated before the controller last changed (a commit or a reset
-    /// since), leaving the controller as it was.
+    /// since), leaving the controller as it was. A sample belongs to the
+    /// controller that evaluated it: one evaluated by a clone that has
+    /// since made as many changes is not told apart.
     pub fn accept(&mut self, pending: &Pending) -> Result<ControlOutput, ControlError> {
         if pending.generation != self.generation {
             return Err(ControlError::Stale { t: pending.t() });

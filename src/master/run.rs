@@ -432,8 +432,6 @@ fn transfers(
 struct Columns {
     /// (first column, length) of each run, in buffer order.
     runs: Vec<(usize, usize)>,
-    /// The number of columns.
-    len: usize,
 }
 
 impl Columns {
@@ -452,7 +450,6 @@ impl Columns {
             Some((first, len)) if *first + *len == col => *len += 1,
             _ => self.runs.push((col, 1)),
         }
-        self.len += 1;
     }
 
     /// The first column when the columns are consecutive (c, c + 1, …).
@@ -465,7 +462,7 @@ impl Columns {
 
     /// `buf[i] = row[col i]`.
     fn gather(&self, row: &[f64], buf: &mut [f64]) {
-        debug_assert_eq!(buf.len(), self.len);
+        debug_assert_eq!(buf.len(), self.runs.iter().map(|r| r.1).sum::<usize>());
         let mut at = 0;
         for &(col, len) in &self.runs {
             buf[at..at + len].copy_from_slice(&row[col..col + len]);
@@ -475,7 +472,7 @@ impl Columns {
 
     /// `row[col i] = buf[i]`.
     fn scatter(&self, buf: &[f64], row: &mut [f64]) {
-        debug_assert_eq!(buf.len(), self.len);
+        debug_assert_eq!(buf.len(), self.runs.iter().map(|r| r.1).sum::<usize>());
         let mut at = 0;
         for &(col, len) in &self.runs {
             row[col..col + len].copy_from_slice(&buf[at..at + len]);
