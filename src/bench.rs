@@ -157,6 +157,11 @@ pub struct Report {
     pub monolithic_loop_s: Stat,
     /// The `uaav run` process (s).
     pub uaav_run_process_s: Option<Stat>,
+    /// The `uaav run` process's own wall time from reading the package to
+    /// terminating the FMUs (`wall_time_s` of its summary.json, s): the
+    /// rest of [`Report::uaav_run_process_s`] is starting the process,
+    /// writing the results and exiting.
+    pub uaav_run_wall_s: Option<Stat>,
     /// The monolithic example's process (s).
     pub monolithic_process_s: Option<Stat>,
     /// The pythonfmu loop per communication step (ns).
@@ -461,6 +466,21 @@ fn monolithic_loop(
     Ok(())
 }
 
+/// `wall_time_s` of the summary.json a `uaav run` wrote into `dir`.
+fn summary_wall_s(dir: &Path) -> Result<f64, BenchError> {
+    let path = dir.join("summary.json");
+    let failed = |reason: String| BenchError::Process {
+        what: format!("uaav run's {}", path.display()),
+        reason,
+    };
+    let text = std::fs::read_to_string(&path).map_err(|e| failed(e.to_string()))?;
+    let summary: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| failed(e.to_string()))?;
+    summary["wall_time_s"]
+        .as_f64()
+        .ok_or_else(|| failed("no number wall_time_s".into()))
+}
+
 /// Wall-clock time of `command` as a whole process (s); fails naming it
 /// when it cannot start or exits unsuccessfully.
 fn process_s(what: &str, command: &mut Command) -> Result<f64, BenchError> {
@@ -563,6 +583,7 @@ pub fn bench(config: &BenchConfig) -> Result<Report, BenchError> {
     let (mut waves_over_calm, mut fmi_loop, mut mono_loop, mut overhead) =
         (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let (mut run_proc, mut mono_proc, mut whole) = (Vec::new(), Vec::new(), Vec::new());
+    let mut run_wall = Vec::new();
     let (mut fmpy, mut py_step, mut speedup) = (Vec::new(), Vec::new(), Vec::new());
     let mut loop_steps = 0;
     let mut fmi_step = Vec::new();
@@ -605,7 +626,7 @@ pub fn bench(config: &BenchConfig) -> Result<Report, BenchError> {
         if let Some(example) = &config.monolithic_example {
             let exe = std::env::current_exe()?;
             let out = tmp.0.join("run");
-            let (mut a, mut b) = (Vec::new(), Vec::new());
+            let (mut a, mut b, mut inside) = (Vec::new(), Vec::new(), Vec::new());
             for _ in 0..PROCESS_PAIRS {
                 a.push(process_s(
                     "uaav run",
@@ -616,6 +637,7 @@ pub fn bench(config: &BenchConfig) -> Result<Report, BenchError> {
                         .arg(&out)
                         .arg("--quiet"),
                 )?);
+                inside.push(summary_wall_s(&out)?);
                 b.push(process_s(
                     &example.display().to_string(),
                     Command::new(example)
@@ -623,6 +645,7 @@ pub fn bench(config: &BenchConfig) -> Result<Report, BenchError> {
                         .arg(tmp.0.join("monolithic.csv")),
                 )?);
             }
+            run_wall.push(Stat::of(&inside).median);
             let (a, b) = (Stat::of(&a).median, Stat::of(&b).median);
             run_proc.push(a);
             mono_proc.push(b);
@@ -659,6 +682,7 @@ pub fn bench(config: &BenchConfig) -> Result<Report, BenchError> {
         fmi_loop_s: Stat::of(&fmi_loop),
         monolithic_loop_s: Stat::of(&mono_loop),
         uaav_run_process_s: opt(&run_proc),
+        uaav_run_wall_s: opt(&run_wall),
         monolithic_process_s: opt(&mono_proc),
         pythonfmu_loop_step_ns: opt(&py_step),
         fmi_loop_step_ns: Stat::of(&fmi_step),
@@ -743,6 +767,13 @@ pub fn table(r: &Report) -> String {
         &mut s,
         "uaav run process",
         r.uaav_run_process_s.as_ref(),
+        "s",
+        1.0,
+    );
+    row(
+        &mut s,
+        "  of it, its own wall time (summary.json)",
+        r.uaav_run_wall_s.as_ref(),
         "s",
         1.0,
     );

@@ -47,7 +47,8 @@ def test_every_figure_is_measured(report):
     assert sorted(report["controller_step_ns"]) == ["order0", "order1", "order2"]
     for key in ("fmi_overhead_ratio", "whole_run_ratio", "waves_over_calm", "speedup_vs_pythonfmu",
                 "fmpy_loop_s", "fmi_loop_s", "monolithic_loop_s", "uaav_run_process_s",
-                "monolithic_process_s", "pythonfmu_loop_step_ns", "fmi_loop_step_ns"):
+                "uaav_run_wall_s", "monolithic_process_s", "pythonfmu_loop_step_ns",
+                "fmi_loop_step_ns"):
         assert report[key] is not None, key
     assert report["rounds"] == 5
     # The speedup is against the Python port of UaavPlant (tests/fmpy/test_uaav_port.py).
@@ -70,6 +71,13 @@ def test_the_paired_ratios_agree_with_their_sides(report):
     within(report["whole_run_ratio"], report["uaav_run_process_s"], report["monolithic_process_s"])
     within(report["waves_over_calm"], report["plant_step_ns"]["waves"], report["plant_step_ns"]["calm"])
     within(report["speedup_vs_pythonfmu"], report["pythonfmu_loop_step_ns"], report["fmi_loop_step_ns"])
+
+
+def test_a_run_own_wall_time_is_part_of_its_process(report):
+    # summary.json's wall_time_s (package read to FMUs terminated) inside the process's time,
+    # and at least its loop.
+    assert report["uaav_run_wall_s"]["median"] < report["uaav_run_process_s"]["median"]
+    assert report["uaav_run_wall_s"]["median"] > report["fmi_loop_s"]["min"]
 
 
 def readme_number(label: str) -> float:
