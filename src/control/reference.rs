@@ -111,6 +111,30 @@ pub struct ReferenceParams {
     pub theta_d: f64,
 }
 
+/// The interval, s, on which the built-in reference is meaningful: eq 31
+/// is a curve fit of the paper's trajectory over its 2.5 s run, and past
+/// the end its sums of sines go on where the paper's trajectory has none.
+pub const EQ31_RANGE: [f64; 2] = [0.0, 2.5];
+
+impl ReferenceParams {
+    /// What is wrong with running the built-in reference over
+    /// [`start`, `stop`] s, when part of it lies outside [`EQ31_RANGE`];
+    /// `None` when all of it lies inside, or when the reference is external
+    /// (the caller's trajectory has no such range).
+    pub fn range_warning(&self, start: f64, stop: f64) -> Option<String> {
+        let [lo, hi] = EQ31_RANGE;
+        if self.mode == ReferenceMode::External || (start >= lo && stop <= hi) {
+            return None;
+        }
+        Some(format!(
+            "the run covers t = {start} s to {stop} s, but the built-in reference (eq 31) is a \
+             curve fit of the paper's trajectory on t = {lo} s to {hi} s only; outside it the \
+             controller tracks an extrapolation the paper does not have (set reference.mode = 1 \
+             and feed referenceInput.* for a longer run)"
+        ))
+    }
+}
+
 impl Default for ReferenceParams {
     fn default() -> Self {
         ReferenceParams {
@@ -174,6 +198,26 @@ impl Reference {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_run_outside_the_fitted_range_of_eq31_is_named_and_an_external_reference_never() {
+        let built_in = ReferenceParams::default();
+        assert_eq!(built_in.range_warning(0.0, 2.5), None);
+        assert_eq!(built_in.range_warning(0.5, 1.0), None);
+        let late = built_in
+            .range_warning(0.0, 3.0)
+            .expect("3 s is past the fit");
+        assert!(
+            late.contains("t = 0 s to 3 s") && late.contains("t = 0 s to 2.5 s"),
+            "{late}"
+        );
+        assert!(built_in.range_warning(-0.1, 2.0).is_some());
+        let external = ReferenceParams {
+            mode: ReferenceMode::External,
+            ..ReferenceParams::default()
+        };
+        assert_eq!(external.range_warning(0.0, 10.0), None);
+    }
 
     #[test]
     fn eq31_starts_two_metres_under_water() {

@@ -125,6 +125,13 @@ fn take_messages() -> Vec<String> {
     CAPTURED.with(|c| std::mem::take(&mut *c.borrow_mut()))
 }
 
+/// The log category of the messages that explain an fmi2Warning.
+const WARNING_CATEGORY: &str = "logStatusWarning";
+
+/// How many fmi2Warning returns a [`Slave`] keeps between two
+/// [`Slave::take_warnings`] (the rest are counted).
+const WARNINGS_KEPT: usize = 16;
+
 /// A loaded and instantiated FMU.
 pub struct Slave {
     /// The instance; declared first so that it is freed before the
@@ -136,6 +143,11 @@ pub struct Slave {
     pub name: String,
     /// The FMU's modelDescription.xml.
     pub md: ModelDescription,
+    /// Its fmi2Warning returns so far, each with what it logged
+    /// ([`Slave::take_warnings`]; at most [`WARNINGS_KEPT`], then a count).
+    warnings: Vec<String>,
+    /// fmi2Warning returns beyond [`WARNINGS_KEPT`].
+    warnings_dropped: usize,
     /// The claim on the cached binary; declared last so that it is released
     /// after the library is unloaded.
     _claim: Claim,
@@ -213,26 +225,77 @@ impl Slave {
             })?;
         // The fmi crate holds the library now.
         drop(prepared);
-        Ok(Self {
+        let mut slave = Self {
             instance,
             _import: import,
             name: name.into(),
             md,
+            warnings: Vec::new(),
+            warnings_dropped: 0,
             _claim: claim,
-        })
+        };
+        // The messages that explain an fmi2Warning, where the FMU names
+        // the category the standard suggests for them (FMI 2.0 section
+        // 2.2.4): logging is otherwise off.
+        if slave
+            .md
+            .log_categories
+            .iter()
+            .any(|c| c == WARNING_CATEGORY)
+        {
+            let r = slave.instance.set_debug_logging(true, &[WARNING_CATEGORY]);
+            slave.check("fmi2SetDebugLogging", None, r)?;
+        }
+        Ok(slave)
+    }
+
+    /// The fmi2Warning returns since the last call, each as `FUNCTION at t
+    /// = T: what the FMU logged` (most recent messages last).
+    pub fn take_warnings(&mut self) -> Vec<String> {
+        let mut w = std::mem::take(&mut self.warnings);
+        if self.warnings_dropped > 0 {
+            w.push(format!(
+                "{} more fmi2Warning returns not listed",
+                std::mem::take(&mut self.warnings_dropped)
+            ));
+        }
+        w
+    }
+
+    /// Keeps an fmi2Warning return of `function` (out of line: rare).
+    #[cold]
+    #[inline(never)]
+    fn warned(&mut self, function: &'static str, time: Option<f64>) {
+        let messages = take_messages();
+        if self.warnings.len() == WARNINGS_KEPT {
+            self.warnings_dropped += 1;
+            return;
+        }
+        let at = time.map(|t| format!(" at t = {t}")).unwrap_or_default();
+        let said = if messages.is_empty() {
+            "nothing logged".to_string()
+        } else {
+            messages.join("; ")
+        };
+        self.warnings
+            .push(format!("{function}{at} returned fmi2Warning: {said}"));
     }
 
     /// Turns the result of an fmi2 call into the master's error, with the
     /// messages the FMU logged meanwhile.
     #[inline]
     fn check(
-        &self,
+        &mut self,
         function: &'static str,
         time: Option<f64>,
         r: Result<Fmi2Res, Fmi2Error>,
     ) -> Result<(), MasterError> {
         match r {
-            Ok(Fmi2Res::OK | Fmi2Res::Warning) => Ok(()),
+            Ok(Fmi2Res::OK) => Ok(()),
+            Ok(Fmi2Res::Warning) => {
+                self.warned(function, time);
+                Ok(())
+            }
             r => Err(self.failure(function, time, r)),
         }
     }

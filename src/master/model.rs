@@ -90,6 +90,8 @@ pub struct ModelDescription {
     pub default_start: Option<f64>,
     /// `DefaultExperiment/@stopTime`.
     pub default_stop: Option<f64>,
+    /// The names of `<LogCategories>`, in document order.
+    pub log_categories: Vec<String>,
     /// All scalar variables, in document order (index + 1 is the
     /// ModelStructure index).
     pub variables: Vec<ScalarVariable>,
@@ -215,6 +217,14 @@ impl ModelDescription {
             default_step: de.map(|d| parse_f64(d, "stepSize")).transpose()?.flatten(),
             default_start: de.map(|d| parse_f64(d, "startTime")).transpose()?.flatten(),
             default_stop: de.map(|d| parse_f64(d, "stopTime")).transpose()?.flatten(),
+            log_categories: child("LogCategories")
+                .map(|l| {
+                    l.children()
+                        .filter(|n| n.has_tag_name("Category"))
+                        .filter_map(|n| n.attribute("name").map(String::from))
+                        .collect()
+                })
+                .unwrap_or_default(),
             variables: Vec::new(),
             output_dependencies: HashMap::new(),
         };

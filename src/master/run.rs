@@ -172,8 +172,9 @@ pub struct RunResult {
     pub components: Vec<ComponentInfo>,
     /// The connections in execution order (for Jacobi: SSD order).
     pub connection_order: Vec<String>,
-    /// Non-fatal remarks (e.g. a shortened last step for an FMU without
-    /// variable step size).
+    /// Non-fatal remarks: the master's (e.g. a shortened last step for an
+    /// FMU without variable step size), then each component's fmi2Warning
+    /// returns with what it logged.
     pub warnings: Vec<String>,
     /// Wall-clock time of the run from loading to termination (s).
     pub wall_time_s: f64,
@@ -952,6 +953,16 @@ pub fn run(config: &RunConfig) -> Result<RunResult, MasterError> {
     let loop_time_s = loop_started.elapsed().as_secs_f64();
     for s in slaves.iter_mut() {
         s.terminate(stop)?;
+    }
+    // What the components warned of (fmi2Warning returns), after what the
+    // master itself found.
+    for s in slaves.iter_mut() {
+        let name = s.name.clone();
+        warnings.extend(
+            s.take_warnings()
+                .into_iter()
+                .map(|w| format!("{name}: {w}")),
+        );
     }
 
     let components = structure

@@ -17,6 +17,7 @@ masters, each against the project's own master (`uaav run`):
 """
 
 import csv
+import json
 import os
 import pathlib
 import shutil
@@ -164,3 +165,29 @@ def test_a_changed_initial_state_reaches_the_controller_before_its_first_sample(
         assert row["controller.error.z"] == pytest.approx(3.0 - row["controller.reference.z"], abs=1e-15), scheme
     for c in master.TAU:
         assert first["jacobi"]["controller." + c] == first["gauss-seidel"]["controller." + c], c
+
+
+def test_a_run_past_the_built_in_reference_is_warned_of_and_a_run_within_it_is_not():
+    """The controller returns fmi2Warning from fmi2ExitInitializationMode
+    when the stop time lies past eq 31's fitted range (2.5 s); `uaav run`
+    switches on its `logStatusWarning` category, so the warning reaches
+    stderr and summary.json with the FMU's message. The run still
+    completes."""
+    exe = target_dir() / "release" / "uaav"
+    found = {}
+    for stop in ("2.5", "2.6"):
+        out = pathlib.Path(tempfile.mkdtemp())
+        p = subprocess.run([str(exe), "run", str(SSP), "--stop", stop, "--out", str(out), "-q"],
+                           capture_output=True, text=True, check=True)
+        summary = json.loads((out / "summary.json").read_text())
+        shutil.rmtree(out)
+        found[stop] = (p.stderr, summary["warnings"], summary["steps"])
+    stderr, warnings, steps = found["2.6"]
+    assert steps == 2600
+    assert len(warnings) == 1, warnings
+    assert warnings[0].startswith("controller: fmi2ExitInitializationMode at t = 0 returned fmi2Warning"), warnings
+    assert "t = 0 s to 2.5 s" in warnings[0] and "reference.mode = 1" in warnings[0], warnings
+    assert "uaav run: warning: controller: fmi2ExitInitializationMode" in stderr, stderr
+    stderr, warnings, steps = found["2.5"]
+    assert steps == 2500 and warnings == [], warnings
+    assert "warning" not in stderr, stderr

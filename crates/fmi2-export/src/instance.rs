@@ -315,7 +315,17 @@ impl<M: Model> Instance<M> {
             "initialized; StepComplete at t = {}",
             self.time
         ));
-        Ok(OK)
+        match self
+            .model
+            .experiment_warning(self.start_time, self.stop_time)
+        {
+            Some(message) => {
+                self.log
+                    .warning(format_args!("fmi2ExitInitializationMode: {message}"));
+                Ok(WARNING)
+            }
+            None => Ok(OK),
+        }
     }
 
     /// fmi2Terminate.

@@ -604,6 +604,17 @@ pub trait Model: Default + Clone + Serialize + DeserializeOwned + Send + 'static
     /// not fail (validation already happened).
     fn parameters_changed(&mut self, _t: f64) {}
 
+    /// What is not quite right about the experiment fmi2SetupExperiment
+    /// set, given the final parameters (e.g. a stop time past the range a
+    /// model is valid on), for a human; `None` (the default) when nothing
+    /// is. Asked at fmi2ExitInitializationMode after [`Model::initialize`]
+    /// succeeded: a message makes that call return fmi2Warning, sent under
+    /// `logStatusWarning` when the master has that category on. The
+    /// simulation can go on (FMI 2.0 section 2.1.3, fmi2Warning).
+    fn experiment_warning(&self, _start_time: f64, _stop_time: Option<f64>) -> Option<String> {
+        None
+    }
+
     /// A cheap check of the model's state (e.g. that it is finite), called
     /// after fmi2ExitInitializationMode's [`Model::initialize`], after every
     /// [`Model::do_step`] and after fmi2DeSerializeFMUstate. An error makes

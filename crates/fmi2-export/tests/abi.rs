@@ -113,6 +113,37 @@ fn time_is_communication_point_plus_step_exactly() {
     }
 }
 
+/// A model's experiment warning (`Model::experiment_warning`) makes
+/// fmi2ExitInitializationMode fmi2Warning, its message sent under
+/// `logStatusWarning` only while that category is on; the instance is
+/// stepped as after fmi2OK.
+#[test]
+fn an_experiment_warning_is_fmi2warning_at_exit_initialization() {
+    for logging in [true, false] {
+        let mut s = slave(logging);
+        assert_eq!(
+            s.initialize(0.0, Some(2000.0)),
+            fmi2_export::fmi2::fmi2Status_fmi2Warning
+        );
+        assert_eq!(s.do_step(0.0, H), OK);
+        let warned: Vec<String> = s
+            .take_messages()
+            .into_iter()
+            .filter(|m| m.category == "logStatusWarning")
+            .map(|m| m.message)
+            .collect();
+        if logging {
+            assert_eq!(
+                warned,
+                ["fmi2ExitInitializationMode: stop time 2000 s is past the 1000 s this model is tested for"]
+            );
+        } else {
+            assert!(warned.is_empty(), "{warned:?}");
+        }
+    }
+    assert_eq!(slave(true).initialize(0.0, Some(1000.0)), OK);
+}
+
 #[test]
 fn communication_point_step_size_and_stop_time_checks() {
     let mut s = slave(false);

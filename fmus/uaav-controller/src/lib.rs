@@ -206,6 +206,13 @@ impl Model for UaavController {
         Ok(())
     }
 
+    /// A run past the built-in reference's range ([`uaav::control::ReferenceParams::range_warning`]).
+    fn experiment_warning(&self, start_time: f64, stop_time: Option<f64>) -> Option<String> {
+        self.params
+            .reference
+            .range_warning(start_time, stop_time.unwrap_or(start_time))
+    }
+
     fn do_step(&mut self, t: f64, _h: f64, log: &dyn Log) -> Result<(), ModelError> {
         self.log_fallback(t, log);
         let sample = self.sample();

@@ -345,3 +345,44 @@ fn observer_order_and_external_reference_are_selected_by_parameters() {
     let e = s.real(FMU.vr("error.x"));
     assert_eq!(e, measured(0)[0] - 1.5);
 }
+
+/// A stop time past the built-in reference's range makes
+/// fmi2ExitInitializationMode return fmi2Warning, its message under
+/// `logStatusWarning` (sent only while that category is on); the run goes
+/// on. Within the range, or with the external reference, it is fmi2OK.
+#[test]
+fn a_stop_time_past_the_built_in_reference_is_a_warning() {
+    let exit = |stop: f64, mode: i32, logging: bool| {
+        let mut s = FMU.instance("range");
+        if logging {
+            assert_eq!(s.set_debug_logging(true, &["logStatusWarning"]), OK);
+        }
+        assert_eq!(s.set_integer(&[FMU.vr("reference.mode")], &[mode]), OK);
+        assert_eq!(s.setup_experiment(0.0, Some(stop)), OK);
+        assert_eq!(s.enter_initialization_mode(), OK);
+        let status = s.exit_initialization_mode();
+        assert_eq!(s.set_real(&FMU.vrs(&STATE), measured(0).as_slice()), OK);
+        assert_eq!(s.do_step(0.0, H), OK, "the run goes on");
+        let warnings: Vec<String> = s
+            .take_messages()
+            .into_iter()
+            .filter(|m| m.category == "logStatusWarning")
+            .map(|m| m.message)
+            .collect();
+        (status, warnings)
+    };
+    let (status, warnings) = exit(3.0, 0, true);
+    assert_eq!(status, fmi2_export::fmi2::fmi2Status_fmi2Warning);
+    assert_eq!(warnings.len(), 1, "{warnings:?}");
+    assert!(
+        warnings[0].contains("fmi2ExitInitializationMode")
+            && warnings[0].contains("t = 0 s to 2.5 s")
+            && warnings[0].contains("reference.mode = 1"),
+        "{warnings:?}"
+    );
+    let (status, warnings) = exit(3.0, 0, false);
+    assert_eq!(status, fmi2_export::fmi2::fmi2Status_fmi2Warning);
+    assert!(warnings.is_empty(), "logged while off: {warnings:?}");
+    assert_eq!(exit(2.5, 0, true), (OK, vec![]));
+    assert_eq!(exit(10.0, 1, true), (OK, vec![]));
+}

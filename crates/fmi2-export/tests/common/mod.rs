@@ -275,6 +275,13 @@ impl Model for Spring {
         Ok(())
     }
 
+    /// A long run is "not quite right" (for the layer's fmi2Warning path).
+    fn experiment_warning(&self, _start_time: f64, stop_time: Option<f64>) -> Option<String> {
+        stop_time
+            .filter(|&stop| stop > 1000.0)
+            .map(|stop| format!("stop time {stop} s is past the 1000 s this model is tested for"))
+    }
+
     fn update_outputs(&mut self, _t: f64) {
         self.a = self.acceleration();
         self.energy = 0.5 * self.mass * self.v * self.v + 0.5 * self.stiffness * self.x * self.x;
