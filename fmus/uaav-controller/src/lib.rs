@@ -166,6 +166,21 @@ impl UaavController {
     }
 }
 
+impl UaavController {
+    /// The outputs in InitializationMode: those of the start values (the
+    /// last ones if the parameters do not make a controller). Out of line:
+    /// a controller built here is big, and a step's stack frames stay
+    /// small without it.
+    #[cold]
+    #[inline(never)]
+    fn initial_output(&self, t: f64, sample: Sample) -> ControlOutput {
+        match Controller::new(self.params.clone()) {
+            Ok(c) => c.output(t, &self.measured, &self.external, sample),
+            Err(_) => self.out,
+        }
+    }
+}
+
 /// A parameter error as a model error naming the FMI variable of the
 /// field at fault ([`FIELD_NAMES`]). A field without a row (none that
 /// [`ControllerParams::validate`] reports for a value the FMU can set: the
@@ -254,12 +269,7 @@ impl Model for UaavController {
                 // refused at fmi2DoStep.
                 Err(_) => self.out = c.output(t, &self.measured, &self.external, sample),
             },
-            None => {
-                // InitializationMode: the outputs of the start values.
-                if let Ok(c) = Controller::new(self.params.clone()) {
-                    self.out = c.output(t, &self.measured, &self.external, sample);
-                }
-            }
+            None => self.out = self.initial_output(t, sample),
         }
     }
 }

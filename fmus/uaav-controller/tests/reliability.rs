@@ -4,7 +4,9 @@
 //! handles, a time that cannot resolve the step (docs/RELIABILITY.md). The
 //! promise checked everywhere: no NaN or infinity leaves under fmi2OK.
 
-use fmi2_export::fmi2::{fmi2Status_fmi2Error as ERROR, fmi2Status_fmi2OK as OK};
+use fmi2_export::fmi2::{
+    fmi2Status_fmi2Error as ERROR, fmi2Status_fmi2OK as OK, fmi2Status_fmi2Warning as WARNING,
+};
 use fmi2_export::ModelInfo;
 use fmi2_export_testing::driver::{FmuState, Slave};
 use fmi2_export_testing::{blob_of, last_error, Fmu};
@@ -166,15 +168,16 @@ fn another_instances_state_is_refused() {
 
 /// At t = 1e20 s a step of 1 ms cannot be represented: refused, with the
 /// resolution named; a step the spacing of doubles there represents exactly
-/// (2^20 s) is taken.
+/// (2^20 s) is taken. (Initialization there is fmi2Warning: the built-in
+/// reference is fitted on [0, 2.5] s only.)
 #[test]
 fn a_step_the_time_cannot_resolve_is_refused() {
     let mut s = slave("far");
-    assert_eq!(s.initialize(1e20, None), OK);
+    assert_eq!(s.initialize(1e20, None), WARNING);
     assert_eq!(s.do_step(1e20, 1e-3), ERROR);
     assert!(last_error(&mut s).contains("resolution"));
     let mut s = slave("far");
-    assert_eq!(s.initialize(1e20, None), OK);
+    assert_eq!(s.initialize(1e20, None), WARNING);
     assert_eq!(s.do_step(1e20, 1048576.0), OK);
     assert_eq!(s.real(0), 1e20 + 1048576.0);
 }
