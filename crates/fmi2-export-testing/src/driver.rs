@@ -281,6 +281,16 @@ impl<'f> Slave<'f> {
             .unwrap_or_default()
     }
 
+    /// Removes the messages logged so far and returns the texts of those
+    /// under `category`, in order.
+    pub fn take_messages_in(&mut self, category: &str) -> Vec<String> {
+        self.take_messages()
+            .into_iter()
+            .filter(|m| m.category == category)
+            .map(|m| m.message)
+            .collect()
+    }
+
     /// fmi2SetDebugLogging.
     pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> fmi2Status {
         let owned: Vec<CString> = categories

@@ -126,12 +126,7 @@ fn an_experiment_warning_is_fmi2warning_at_exit_initialization() {
             fmi2_export::fmi2::fmi2Status_fmi2Warning
         );
         assert_eq!(s.do_step(0.0, H), OK);
-        let warned: Vec<String> = s
-            .take_messages()
-            .into_iter()
-            .filter(|m| m.category == "logStatusWarning")
-            .map(|m| m.message)
-            .collect();
+        let warned = s.take_messages_in("logStatusWarning");
         if logging {
             assert_eq!(
                 warned,

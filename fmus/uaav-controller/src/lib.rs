@@ -164,9 +164,7 @@ impl UaavController {
         );
         self.fallback_logged = true;
     }
-}
 
-impl UaavController {
     /// The outputs in InitializationMode: those of the start values (the
     /// last ones if the parameters do not make a controller). Out of line:
     /// a controller built here is big, and a step's stack frames stay

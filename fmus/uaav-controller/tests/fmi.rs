@@ -218,13 +218,7 @@ fn applied_tau_fallback_is_gauss_seidel_and_logged_once() {
             out.push(last);
             assert_eq!(s.do_step(t, H), OK);
         }
-        let logged = s
-            .take_messages()
-            .into_iter()
-            .filter(|m| m.category == "logExchange")
-            .map(|m| m.message)
-            .collect::<Vec<_>>();
-        (out, logged)
+        (out, s.take_messages_in("logExchange"))
     };
     let (gs, logged) = run(None);
     assert_eq!(logged.len(), 1, "{logged:?}");
@@ -363,13 +357,7 @@ fn a_stop_time_past_the_built_in_reference_is_a_warning() {
         let status = s.exit_initialization_mode();
         assert_eq!(s.set_real(&FMU.vrs(&STATE), measured(0).as_slice()), OK);
         assert_eq!(s.do_step(0.0, H), OK, "the run goes on");
-        let warnings: Vec<String> = s
-            .take_messages()
-            .into_iter()
-            .filter(|m| m.category == "logStatusWarning")
-            .map(|m| m.message)
-            .collect();
-        (status, warnings)
+        (status, s.take_messages_in("logStatusWarning"))
     };
     let (status, warnings) = exit(3.0, 0, true);
     assert_eq!(status, fmi2_export::fmi2::fmi2Status_fmi2Warning);
