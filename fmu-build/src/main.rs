@@ -109,14 +109,18 @@ fn run() -> Result<(), Box<dyn Error>> {
 
     let packages: Vec<&str> = FMUS.iter().flat_map(|f| ["-p", f.package]).collect();
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    // The describe binaries run here: built for the host.
+    // The describe binaries run here: built for the host, with every binary
+    // of the workspace. (Cargo unifies features over the packages a command
+    // names: `-p` of the FMU crates alone would build `uaav` and a dozen
+    // crates below it a second time, with other features than the
+    // workspace's build and tests use. After `cargo build --release
+    // --workspace --bins`, as tests/run and tools/main do, this is a no-op.)
     let status = Command::new(&cargo)
         .current_dir(&workspace)
-        .args(["build", "--release", "--locked", "--bins"])
-        .args(&packages)
+        .args(["build", "--release", "--locked", "--workspace", "--bins"])
         .status()?;
     if !status.success() {
-        return Err(format!("cargo build of {packages:?} failed ({status})").into());
+        return Err(format!("cargo build of the workspace's binaries failed ({status})").into());
     }
     // The shipped cdylibs: for SHIPPED_TARGET against glibc SHIPPED_GLIBC.
     let platform = Platform::from_target(SHIPPED_TARGET)

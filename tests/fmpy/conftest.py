@@ -2,6 +2,7 @@
 
 import os
 import pathlib
+import subprocess
 
 import pytest
 
@@ -17,6 +18,17 @@ def target_dir() -> pathlib.Path:
 
 
 FMU_DIR = target_dir() / "fmu"
+
+
+def cargo_release(*targets: str) -> pathlib.Path:
+    """Builds `targets` (cargo's target options: "--bins", "--example", "NAME")
+    of the whole workspace in release and returns the release folder. The
+    workspace, not one package: cargo unifies features over the packages a
+    command names, so this reuses what tests/run's build made, where `cargo
+    run -p PACKAGE` would build `uaav` again with other features."""
+    subprocess.run(["cargo", "build", "--release", "--locked", "-q", "--workspace", *targets],
+                   cwd=ROOT, check=True)
+    return target_dir() / "release"
 
 
 def fmu_path(identifier: str) -> pathlib.Path:

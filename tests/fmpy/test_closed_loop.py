@@ -19,7 +19,7 @@ import pytest
 
 import master
 import masters
-from conftest import ROOT
+from conftest import ROOT, cargo_release
 
 CHANNELS = ["X", "Y", "Z", "M"]
 T_TRANSIENT = 0.05
@@ -42,8 +42,8 @@ def jacobi(plant_fmu, controller_fmu):
 
 def monolithic(order=1):
     with tempfile.NamedTemporaryFile(suffix=".csv") as f:
-        subprocess.run(["cargo", "run", "--release", "--locked", "-q", "--example", "closed_loop", "--",
-                        "--order", str(order), "--out", f.name], cwd=ROOT, check=True)
+        example = cargo_release("--example", "closed_loop") / "examples" / "closed_loop"
+        subprocess.run([str(example), "--order", str(order), "--out", f.name], cwd=ROOT, check=True)
         with open(f.name) as fh:
             rows = list(csv.DictReader(fh))
     return {k: np.array([float(r[k]) for r in rows]) for k in rows[0]}

@@ -9,7 +9,9 @@
   cargo target directory of this run. Commands that cannot run inside the
   test suite are listed in SKIP with the reason; a pytest command of this
   suite's files only collects, a cargo test or bench command only builds
-  (tests/run runs those tests), and the batch benchmark runs 2 runs once.
+  (tests/run runs those tests), the batch benchmark runs 2 runs once,
+  `uaav bench` one round of 200 steps and the work–precision study times
+  each point once.
 - The ```python block of README "Use it from Python" runs and prints the
   height `uaav run` computes for the same settings.
 - Every `--set COMPONENT.VARIABLE=VALUE` the text shows names a parameter or
@@ -96,7 +98,8 @@ def runnable(command: str) -> str:
     files only collects and a cargo test or bench command only builds its targets
     (`--no-run`, without the environment it sets: tests/run runs the tests, and
     a benchmark's numbers are not a test's), the batch benchmark runs 2 runs
-    once."""
+    once, `uaav bench` one round of 200 steps (its full report is
+    test_bench.py's) and the work–precision study times each point once."""
     if " -m pytest " in command:
         return command + " --collect-only -q"
     env = re.match(r"(?:[A-Z_]+=\S* )*", command).group(0)
@@ -105,6 +108,12 @@ def runnable(command: str) -> str:
         return head + " --no-run"
     if command.startswith(".venv/bin/python batch/bench.py"):
         return ".venv/bin/python batch/bench.py --runs 2 --repeats 1"
+    if re.match(r"(cargo run --release -- |target/release/uaav )bench\b", command):
+        # One round of 200 steps (tests/fmpy/test_bench.py checks a full report).
+        return re.sub(r" --(repeats|steps) \S+", "", command) + " --repeats 1 --steps 200"
+    if command.startswith("cargo run --release --example work_precision -- "):
+        # Every point of the study, each timed once (the counts and errors are the same).
+        return command.replace(" -- ", " -- --repeats 1 ", 1)
     return command
 
 

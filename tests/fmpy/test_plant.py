@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from fmpy import read_model_description, simulate_fmu
 
-from conftest import FMU_DIR, ROOT, target_dir
+from conftest import FMU_DIR, ROOT, cargo_release, target_dir
 from master import STATE, TAU
 DIST = ["disturbance." + c for c in "XYZKMN"]
 UNITS = {"eta.x": "m", "eta.z": "m", "eta.theta": "rad", "nu.u": "m/s", "nu.q": "rad/s",
@@ -96,7 +96,7 @@ def test_fmu_build_is_byte_identical_when_nothing_changed(plant_fmu):
     host build the Rust tests use."""
     packages = [FMU_DIR / n for n in ("UaavPlant.fmu", "UaavController.fmu", "UaavClosedLoop.ssp")]
     before = [hashlib.sha256(p.read_bytes()).hexdigest() for p in packages]
-    subprocess.run(["cargo", "run", "--release", "--locked", "-q", "-p", "fmu-build"], cwd=ROOT, check=True)
+    subprocess.run([str(cargo_release("--bins") / "fmu-build")], cwd=ROOT, check=True)
     after = [hashlib.sha256(p.read_bytes()).hexdigest() for p in packages]
     assert before == after
     for identifier, crate in (("UaavPlant", "uaav_plant"), ("UaavController", "uaav_controller")):

@@ -34,9 +34,11 @@ pub fn fixtures() -> &'static Fixtures {
         let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
         let mut cmd = Command::new(cargo);
         cmd.current_dir(env!("CARGO_MANIFEST_DIR"))
-            .args([
-                "build", "--locked", "--lib", "--bins", "-p", "fmu-sine", "-p", "fmu-lag",
-            ])
+            // The whole workspace's libraries and binaries, not `-p` of the
+            // two: cargo unifies features over the packages a command
+            // names, and with the workspace's features (those of the test
+            // build that runs this) nothing below the fixtures is rebuilt.
+            .args(["build", "--locked", "--workspace", "--lib", "--bins"])
             .arg("--target-dir")
             .arg(target);
         if release {

@@ -48,7 +48,12 @@
 
 pub mod abi;
 mod access;
-pub mod build;
+/// The build-script helper, [`fmi2_export_build`]'s: an FMU crate names
+/// `fmi2-export-build` as its build-dependency rather than this crate, so
+/// that the host builds no FMI headers for its build script.
+pub mod build {
+    pub use fmi2_export_build::export_only_fmi2_symbols;
+}
 pub mod declaration;
 pub mod doc;
 pub mod functions;

@@ -1,5 +1,13 @@
-//! Build-script helpers for FMU crates (use fmi2-export as a
-//! build-dependency too).
+//! The build-script helper of an FMU crate made with fmi2-export: a
+//! build-dependency with no dependencies of its own.
+//!
+//! ```rust,ignore
+//! // build.rs
+//! fn main() {
+//!     fmi2_export_build::export_only_fmi2_symbols();
+//! }
+//! ```
+#![warn(missing_docs)]
 
 use std::env;
 use std::fs;
