@@ -243,9 +243,17 @@ fn run() -> Result<(), Box<dyn Error>> {
 
 /// Writes `bytes` unless the file already holds exactly them (keeps mtimes
 /// of unchanged outputs, so downstream staleness checks stay meaningful).
+/// A changed file is written beside it and renamed over it, so that a
+/// reader (a simulation loading the FMU while it is rebuilt) sees the old
+/// file or the new one, never part of one.
 fn write_if_changed(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     if fs::read(path).is_ok_and(|old| old == bytes) {
         return Ok(());
     }
-    fs::write(path, bytes)
+    let name = path.file_name().unwrap_or_default().to_string_lossy();
+    let partial = path.with_file_name(format!(".{name}.{}.partial", std::process::id()));
+    fs::write(&partial, bytes)?;
+    fs::rename(&partial, path).inspect_err(|_| {
+        let _ = fs::remove_file(&partial);
+    })
 }

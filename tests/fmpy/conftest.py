@@ -46,3 +46,14 @@ def plant_fmu() -> pathlib.Path:
 @pytest.fixture(scope="session")
 def controller_fmu() -> pathlib.Path:
     return fmu_path("UaavController")
+
+
+# The file whose tests take longest (about half the suite: the documented
+# commands, builds and studies among them). With tests/run's two workers, each
+# taking one file at a time, it starts first so that the other files fill the
+# other worker beside it instead of after it.
+LONGEST_FIRST = "test_doc_commands.py"
+
+
+def pytest_collection_modifyitems(items):
+    items.sort(key=lambda item: item.path.name != LONGEST_FIRST)
