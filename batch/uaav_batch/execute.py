@@ -248,8 +248,13 @@ def execute(study: Study, out, workers: int | None = None, scheduler: str | None
                 client = Client(scheduler)
             else:
                 n = workers or os.cpu_count() or 1
+                # No dashboard; the scheduler's HTTP server (health, metrics)
+                # on a free port: its default, 8787, may be another cluster's,
+                # which would only cost a warning, but a warning all the same.
                 cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                                       dashboard_address=None, silence_logs=logging.ERROR)
+                                       dashboard_address=None, silence_logs=logging.ERROR,
+                                       scheduler_kwargs={"dashboard": False,
+                                                         "dashboard_address": ":0"})
                 client = Client(cluster)
             n_workers = max(1, len(client.scheduler_info().get("workers", {})) or (workers or 1))
             tasks = _chunks(pending, chunk) if chunk else balanced_chunks(pending, n_workers)

@@ -14,6 +14,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import warnings
 
 import numpy as np
 import pyarrow.parquet as pq
@@ -262,6 +263,22 @@ def test_serial_equals_local_cluster_and_failures_are_recorded(tmp_path):
     assert len(series) == len(ok)
     z = pq.read_table(series[0]).to_pydict()
     assert z["time"][0] == 0.0 and abs(z["time"][-1] - 0.6) < 1e-12 and len(z["time"]) == 13
+
+
+def test_a_local_cluster_starts_without_a_warning_when_another_holds_the_default_port(tmp_path):
+    # Dask's scheduler serves HTTP on 8787 unless told otherwise; another cluster on the
+    # machine (a second test worker, a user's notebook) may hold it.
+    s = study(SMALL, tmp_path)
+    with socket.socket() as holder:
+        try:
+            holder.bind(("0.0.0.0", 8787))
+            holder.listen()
+        except OSError:
+            pass  # already held by someone else: the same situation
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")
+            table = execute(s, tmp_path / "local", workers=1, progress=False).to_pydict()
+    assert len(table["run"]) == 6
 
 
 def _free_port() -> int:
