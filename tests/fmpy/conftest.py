@@ -24,8 +24,8 @@ def cargo_release(*targets: str) -> pathlib.Path:
     """Builds `targets` (cargo's target options: "--bins", "--example", "NAME")
     of the whole workspace in release and returns the release folder. The
     workspace, not one package: cargo unifies features over the packages a
-    command names, so this reuses what tests/run's build made, where `cargo
-    run -p PACKAGE` would build `uaav` again with other features."""
+    command names, so this reuses what tests/run's build made, where a
+    command naming an FMU crate alone builds `uaav` again (without `cli`)."""
     subprocess.run(["cargo", "build", "--release", "--locked", "-q", "--workspace", *targets],
                    cwd=ROOT, check=True)
     return target_dir() / "release"
